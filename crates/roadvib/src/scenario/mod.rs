@@ -3,8 +3,11 @@
 //! library's types. Only this module knows the file format; errors name the file, the dotted
 //! key and the value at fault.
 
+mod keys;
 pub mod site;
 pub mod source;
+
+pub use keys::{RejectedKind, UnknownName};
 
 pub use site::{load_site_scenario, ReceiverPoint, SiteError, SiteScenario};
 
@@ -38,6 +41,14 @@ pub enum ScenarioError {
         file: PathBuf,
         /// The parser's message (with line, column and key).
         message: String,
+    },
+    /// A key is not one of its table's, or a value not one of a fixed list.
+    #[error("{file}: {name}")]
+    Unknown {
+        /// The file.
+        file: PathBuf,
+        /// The key or value, its table, the nearest allowed name and all of them.
+        name: UnknownName,
     },
     /// A table the command needs is missing.
     #[error("{file}: missing table [{table}]")]
@@ -88,22 +99,69 @@ pub const TABLES: [&str; 6] = [
     "computation",
 ];
 
-/// Levenshtein distance, for suggesting the table meant by a misspelt name.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let above = row[j + 1];
-            row[j + 1] = (above + 1)
-                .min(row[j] + 1)
-                .min(diagonal + usize::from(ca != *cb));
-            diagonal = above;
+/// Turns a deserialization error at `path` (below the table `prefix`, or the document root)
+/// into the scenario's error: unknown keys and values with their full dotted key, the nearest
+/// valid name and the allowed ones; any other message prefixed by the key it concerns.
+fn keyed_error(
+    file: &Path,
+    text: Option<&str>,
+    prefix: &str,
+    e: serde_path_to_error::Error<toml::de::Error>,
+) -> ScenarioError {
+    let at = keys::dotted_path(prefix, e.path());
+    let inner = e.into_inner();
+    let line = text
+        .zip(inner.span())
+        .map(|(t, span)| t[..span.start.min(t.len())].matches('\n').count() + 1);
+    let Some(rejected) = keys::Rejected::from_message(inner.message()) else {
+        let place = match (at.is_empty(), line) {
+            (false, Some(l)) => format!("{at} (line {l}): "),
+            (false, None) => format!("{at}: "),
+            (true, Some(l)) => format!("line {l}: "),
+            (true, None) => String::new(),
+        };
+        return ScenarioError::Toml {
+            file: file.to_path_buf(),
+            message: format!("{place}{}", inner.message()),
+        };
+    };
+    let allowed: Vec<&str> = rejected.allowed.iter().map(String::as_str).collect();
+    let nearest = keys::nearest(&rejected.name, &allowed).map(str::to_string);
+    let name = match rejected.kind {
+        // The path ends at the unknown key itself (it was read before being rejected).
+        RejectedKind::Key => UnknownName {
+            kind: RejectedKind::Key,
+            table: match at.strip_suffix(rejected.name.as_str()) {
+                Some(table) => table.strip_suffix('.').unwrap_or(table).to_string(),
+                None => at,
+            },
+            key: rejected.name,
+            value: None,
+            nearest,
+            allowed: rejected.allowed,
+            line,
+        },
+        // An unknown enumeration value: the path ends at its key.
+        RejectedKind::Value => {
+            let (table, key) = match at.rsplit_once('.') {
+                Some((t, k)) => (t.to_string(), k.to_string()),
+                None => (String::new(), at),
+            };
+            UnknownName {
+                kind: RejectedKind::Value,
+                table,
+                key,
+                value: Some(rejected.name),
+                nearest,
+                allowed: rejected.allowed,
+                line,
+            }
         }
+    };
+    ScenarioError::Unknown {
+        file: file.to_path_buf(),
+        name,
     }
-    row[b.len()]
 }
 
 fn parse<T: for<'de> Deserialize<'de>>(text: &str, file: &Path) -> Result<T, ScenarioError> {
@@ -115,19 +173,21 @@ fn parse<T: for<'de> Deserialize<'de>>(text: &str, file: &Path) -> Result<T, Sce
     // table would otherwise be ignored silently.
     let doc: toml::Table = toml::from_str(text).map_err(toml_error)?;
     if let Some(name) = doc.keys().find(|k| !TABLES.contains(&k.as_str())) {
-        let nearest = TABLES
-            .iter()
-            .min_by_key(|t| edit_distance(name, t))
-            .expect("TABLES is not empty");
-        return Err(ScenarioError::Toml {
+        return Err(ScenarioError::Unknown {
             file: file.to_path_buf(),
-            message: format!(
-                "unknown table or key `{name}` (did you mean `{nearest}`?); a scenario holds {}",
-                TABLES.join(", ")
-            ),
+            name: UnknownName {
+                kind: RejectedKind::Key,
+                table: String::new(),
+                key: name.clone(),
+                value: None,
+                nearest: keys::nearest(name, &TABLES).map(str::to_string),
+                allowed: TABLES.iter().map(|t| t.to_string()).collect(),
+                line: None,
+            },
         });
     }
-    toml::from_str(text).map_err(toml_error)
+    let de = toml::Deserializer::parse(text).map_err(toml_error)?;
+    serde_path_to_error::deserialize(de).map_err(|e| keyed_error(file, Some(text), "", e))
 }
 
 /// Reads one table `[name]` of a TOML file as `T`, ignoring the file's other tables.
@@ -142,12 +202,7 @@ pub(crate) fn read_table<T: for<'de> Deserialize<'de>>(
             file: path.to_path_buf(),
             table: name,
         })?;
-    value
-        .try_into()
-        .map_err(|e: toml::de::Error| ScenarioError::Toml {
-            file: path.to_path_buf(),
-            message: format!("[{name}]: {e}"),
-        })
+    serde_path_to_error::deserialize(value).map_err(|e| keyed_error(path, None, name, e))
 }
 
 /// Reads the `[road]` table of a TOML file (other tables are ignored).
@@ -167,3 +222,6 @@ pub fn load_soil_file(path: &Path) -> Result<SoilProfile, ScenarioError> {
         cause,
     })
 }
+
+#[cfg(test)]
+mod tests;

@@ -204,3 +204,37 @@ fn fl6_weighing_and_passage_times() {
         assert!((f_w / report_hz - 1.0).abs() < 0.006, "f_w = {f_w} Hz");
     }
 }
+
+/// §4.6.1, figure 4.23: the Green's functions for a vertical point load at the interface of
+/// layers 1 and 2 of table 4.7 (soil model 2, receivers on the weak top layer) against those
+/// at the surface of layers 2–5 (soil model 1, which the examples use for the transfer
+/// functions too). "Below 60 Hz, the response is larger for the case where the weak top layer
+/// is present … In this frequency range, there is a large difference for the radial
+/// component, while the difference is less important for the vertical component." Checked on
+/// the RMS over 10–40 Hz (above the site's cut-off at about 10 Hz, within the 0–40 Hz the
+/// report calls relevant) at 8, 16 and 24 m: the factor by which model 1 underestimates.
+#[test]
+fn soil_model_2_raises_the_free_field_below_60_hz_the_radial_component_most() {
+    use roadvib::soil::{axisymmetric_green, LayeredKernel, SoilProfile, WavenumberGridParams};
+    let r_m = [8.0, 16.0, 24.0];
+    let f_hz: Vec<f64> = (10..=40).map(f64::from).collect();
+    let params = WavenumberGridParams::default();
+    let model_1 = LayeredKernel::new(&SoilProfile::report_table_4_7_model_1(), 0.0, 0.0).unwrap();
+    let top_layer_m = SoilProfile::report_table_4_7().layers()[0].thickness_m;
+    assert_eq!(top_layer_m, 0.46);
+    let model_2 = LayeredKernel::new(&SoilProfile::report_table_4_7(), top_layer_m, 0.0).unwrap();
+    let g1 = axisymmetric_green(&model_1, &r_m, &f_hz, &params).unwrap();
+    let g2 = axisymmetric_green(&model_2, &r_m, &f_hz, &params).unwrap();
+    assert!(g1.info.warnings.is_empty() && g2.info.warnings.is_empty());
+    let rms = |u: &Vec<Vec<num_complex::Complex64>>, j: usize| {
+        (u.iter().map(|row| row[j].norm_sqr()).sum::<f64>() / u.len() as f64).sqrt()
+    };
+    for (j, r) in r_m.iter().enumerate() {
+        let vertical = rms(&g2.uz, j) / rms(&g1.uz, j);
+        let radial = rms(&g2.ur, j) / rms(&g1.ur, j);
+        assert!(
+            vertical > 1.0 && radial > vertical,
+            "{r} m: model 2 / model 1 = {vertical} (vertical), {radial} (radial)"
+        );
+    }
+}

@@ -28,10 +28,21 @@ pub(crate) fn edit_distance(a: &str, b: &str) -> usize {
     row[b.len()]
 }
 
-/// The allowed name nearest to `name` by edit distance (the first of equals), if any.
+/// The allowed name nearest to `name` by edit distance (the first of equals), if any. Names
+/// that contain `name` or are contained in it come first: a shortened name (`trapezoid` for
+/// `trapezoid-plateau`) is nearer by edit distance to short unrelated names.
 pub(crate) fn nearest<'a>(name: &str, allowed: &[&'a str]) -> Option<&'a str> {
-    allowed
+    let related: Vec<&'a str> = allowed
         .iter()
+        .copied()
+        .filter(|a| !name.is_empty() && (a.contains(name) || name.contains(a)))
+        .collect();
+    let pool = if related.is_empty() {
+        allowed
+    } else {
+        &related
+    };
+    pool.iter()
         .copied()
         .min_by_key(|candidate| edit_distance(name, candidate))
 }
@@ -139,9 +150,9 @@ impl fmt::Display for UnknownName {
                 if self.table.is_empty() {
                     write!(f, "; a scenario holds the tables {allowed}")
                 } else if self.allowed.is_empty() {
-                    write!(f, "; [{}] has no keys", self.table)
+                    write!(f, "; `{}` has no keys", self.table)
                 } else {
-                    write!(f, "; [{}] allows {allowed}", self.table)
+                    write!(f, "; `{}` allows {allowed}", self.table)
                 }
             }
             RejectedKind::Value => {
@@ -217,5 +228,17 @@ mod tests {
             Some("cs_m_s")
         );
         assert_eq!(nearest("x", &[]), None);
+        let shapes = [
+            "sine-bump",
+            "trapezoid-plateau",
+            "sine-plateau",
+            "joint",
+            "measured",
+        ];
+        // Levenshtein alone would say "measured" (7 edits against 8).
+        assert_eq!(edit_distance("trapezoid", "measured"), 7);
+        assert_eq!(nearest("trapezoid", &shapes), Some("trapezoid-plateau"));
+        assert_eq!(nearest("sine-platau", &shapes), Some("sine-plateau"));
+        assert_eq!(nearest("speed", &["speed_m_s", "seed"]), Some("speed_m_s"));
     }
 }

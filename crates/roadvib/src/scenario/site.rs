@@ -14,6 +14,7 @@ use crate::fourier::TimeGrid;
 use crate::road::raw::RawRoad;
 use crate::road::RoadSection;
 use crate::soil::{RawSoil, SoilProfile};
+use crate::vehicle::raw::RawVehicle;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -173,20 +174,14 @@ impl RawReceivers {
     }
 }
 
-/// The `[vehicle]` keys the site needs (the load's position and the speed that sets the
-/// `k_y` step); the other keys are the source stage's.
-#[derive(Debug, Clone, Copy, Default, Deserialize)]
-struct VehicleKeys {
-    speed_m_s: Option<f64>,
-    lateral_position_m: Option<f64>,
-}
-
 #[derive(Debug, Clone, Deserialize)]
 struct RawSiteTables {
     soil: Option<RawSoil>,
     road: Option<RawRoad>,
     receivers: Option<RawReceivers>,
-    vehicle: Option<toml::Table>,
+    /// Read whole so that its keys are checked here too (`site transfer` reads no source);
+    /// the site uses the load's position and the speed that sets the `k_y` step.
+    vehicle: Option<RawVehicle>,
     computation: Option<RawComputation>,
 }
 
@@ -300,38 +295,22 @@ pub fn load_site_scenario(path: &Path) -> Result<SiteScenario, ScenarioError> {
                 cause,
             })
         })?;
-    let keys: VehicleKeys = match raw.vehicle {
-        Some(table) => {
-            let speed = table
-                .get("speed_m_s")
-                .map(|v| (v.as_float().or(v.as_integer().map(|i| i as f64)), v));
-            let lateral = table
-                .get("lateral_position_m")
-                .map(|v| (v.as_float().or(v.as_integer().map(|i| i as f64)), v));
-            let bad = |key, value: &toml::Value, allowed| {
-                ScenarioError::Site(SiteError::Vehicle {
-                    file: file.clone(),
-                    key,
-                    value: value.to_string(),
-                    allowed,
-                })
-            };
-            let speed_m_s = match speed {
-                None => None,
-                Some((Some(s), _)) if s.is_finite() && s > 0.0 => Some(s),
-                Some((_, v)) => return Err(bad("speed_m_s", v, "a number > 0")),
-            };
-            let lateral_position_m = match lateral {
-                None => None,
-                Some((Some(x), _)) if x.is_finite() => Some(x),
-                Some((_, v)) => return Err(bad("lateral_position_m", v, "a finite number")),
-            };
-            VehicleKeys {
-                speed_m_s,
-                lateral_position_m,
-            }
-        }
-        None => VehicleKeys::default(),
+    let vehicle = raw.vehicle.unwrap_or_default();
+    let bad = |key, value: f64, allowed| {
+        ScenarioError::Site(SiteError::Vehicle {
+            file: file.clone(),
+            key,
+            value: value.to_string(),
+            allowed,
+        })
+    };
+    let speed_m_s = match vehicle.speed_m_s {
+        Some(s) if !(s.is_finite() && s > 0.0) => return Err(bad("speed_m_s", s, "a number > 0")),
+        other => other,
+    };
+    let lateral_position_m = match vehicle.lateral_position_m {
+        Some(x) if !x.is_finite() => return Err(bad("lateral_position_m", x, "a finite number")),
+        other => other,
     };
     let computation = raw.computation.unwrap_or_default();
     let grid = computation.grid().map_err(|cause| {
@@ -346,8 +325,8 @@ pub fn load_site_scenario(path: &Path) -> Result<SiteScenario, ScenarioError> {
         soil,
         road,
         receivers,
-        x_source_m: keys.lateral_position_m.unwrap_or(0.0),
-        speed_m_s: keys.speed_m_s,
+        x_source_m: lateral_position_m.unwrap_or(0.0),
+        speed_m_s,
         grid,
         file,
     })

@@ -69,7 +69,7 @@ fn misspelt_vehicle_key_names_the_path_and_the_nearest_key() {
     assert_eq!(u.line, Some(8));
     assert!(
         message.contains(
-            "unknown key `vehicle.speeed_m_s` (did you mean `vehicle.speed_m_s`?); [vehicle] allows preset, model,"
+            "unknown key `vehicle.speeed_m_s` (did you mean `vehicle.speed_m_s`?); `vehicle` allows preset, model,"
         ),
         "{message}"
     );
@@ -91,7 +91,7 @@ fn nested_tables_give_the_index_of_the_entry() {
     );
     assert_eq!(u.nearest.as_deref(), Some("cs_m_s"));
     assert!(
-        message.contains("unknown key `soil.layers[2].cs_ms` (did you mean `soil.layers[2].cs_m_s`?); [soil.layers[2]] allows thickness_m, density_kg_m3, cs_m_s, cp_m_s, beta_s, beta_p"),
+        message.contains("unknown key `soil.layers[2].cs_ms` (did you mean `soil.layers[2].cs_m_s`?); `soil.layers[2]` allows thickness_m, density_kg_m3, cs_m_s, cp_m_s, beta_s, beta_p"),
         "{message}"
     );
 
@@ -166,6 +166,28 @@ fn every_table_of_a_site_is_checked() {
         (u.table.as_str(), u.key.as_str(), u.nearest.as_deref()),
         ("receivers.points[1]", "dpth_m", Some("depth_m"))
     );
+}
+
+/// `roadvib site transfer` reads the site tables alone: a misspelt `[vehicle]` key there must
+/// not leave the load on the road axis silently.
+#[test]
+fn the_site_checks_the_vehicle_keys_too() {
+    let text = SCENARIO.replace("lateral_position_m = 0.75", "lateral_positon_m = 0.75");
+    let (u, _) = site_error(&text, "vehicle.toml");
+    assert_eq!(
+        (u.table.as_str(), u.key.as_str(), u.nearest.as_deref()),
+        ("vehicle", "lateral_positon_m", Some("lateral_position_m"))
+    );
+    let file = scratch(
+        "speed.toml",
+        &SCENARIO.replace("speed_m_s = 14.0", "speed_m_s = -1.0"),
+    );
+    let e = load_site_scenario(&file).unwrap_err().to_string();
+    assert!(
+        e.ends_with("vehicle.speed_m_s = -1: must be a number > 0"),
+        "{e}"
+    );
+    std::fs::remove_file(&file).unwrap();
 }
 
 #[test]

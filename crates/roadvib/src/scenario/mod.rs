@@ -47,8 +47,9 @@ pub enum ScenarioError {
     Unknown {
         /// The file.
         file: PathBuf,
-        /// The key or value, its table, the nearest allowed name and all of them.
-        name: UnknownName,
+        /// The key or value, its table, the nearest allowed name and all of them (boxed: the
+        /// error stays small on the happy path).
+        name: Box<UnknownName>,
     },
     /// A table the command needs is missing.
     #[error("{file}: missing table [{table}]")]
@@ -160,7 +161,7 @@ fn keyed_error(
     };
     ScenarioError::Unknown {
         file: file.to_path_buf(),
-        name,
+        name: Box::new(name),
     }
 }
 
@@ -175,7 +176,7 @@ fn parse<T: for<'de> Deserialize<'de>>(text: &str, file: &Path) -> Result<T, Sce
     if let Some(name) = doc.keys().find(|k| !TABLES.contains(&k.as_str())) {
         return Err(ScenarioError::Unknown {
             file: file.to_path_buf(),
-            name: UnknownName {
+            name: Box::new(UnknownName {
                 kind: RejectedKind::Key,
                 table: String::new(),
                 key: name.clone(),
@@ -183,7 +184,7 @@ fn parse<T: for<'de> Deserialize<'de>>(text: &str, file: &Path) -> Result<T, Sce
                 nearest: keys::nearest(name, &TABLES).map(str::to_string),
                 allowed: TABLES.iter().map(|t| t.to_string()).collect(),
                 line: None,
-            },
+            }),
         });
     }
     let de = toml::Deserializer::parse(text).map_err(toml_error)?;

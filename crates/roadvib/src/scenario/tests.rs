@@ -21,7 +21,7 @@ fn unknown(e: ScenarioError, file: &Path) -> UnknownName {
     match e {
         ScenarioError::Unknown { file: f, name } => {
             assert_eq!(f, file);
-            name
+            *name
         }
         other => panic!("not an unknown-name error: {other}"),
     }

@@ -43,6 +43,7 @@ pub fn run(command: RoadCommand) -> Result<()> {
                     "mass_per_length_kg_m": section.mass_per_length_kg_m,
                     "torsional_stiffness_nm2": section.torsional_stiffness_nm2,
                     "torsional_inertia_kgm": section.torsional_inertia_kgm,
+                    "base_depth_m": section.base_depth_m,
                 });
                 println!("{}", serde_json::to_string_pretty(&json)?);
             } else {
@@ -63,6 +64,12 @@ pub fn run(command: RoadCommand) -> Result<()> {
                     "torsional inertia ρI_p   {:>12.4e} kg m",
                     section.torsional_inertia_kgm
                 );
+                if section.base_depth_m > 0.0 {
+                    println!(
+                        "resting at depth         {:>12.4} m (soil models 1 and 2, §4.6.1)",
+                        section.base_depth_m
+                    );
+                }
             }
             Ok(())
         }

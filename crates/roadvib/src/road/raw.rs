@@ -14,6 +14,7 @@
 //! # mass_per_length_kg_m = 3282
 //! # torsional_stiffness_nm2 = 2.032e8
 //! # torsional_inertia_kgm = 2605
+//! base_depth_m = 0.46        # optional: the road rests 0.46 m down (§4.6.1 soil model 2)
 //! ```
 
 use super::{RoadError, RoadLayer, RoadSection};
@@ -30,6 +31,9 @@ pub struct RawRoad {
     pub layers: Vec<RawRoadLayer>,
     /// Equivalent properties given directly.
     pub section: Option<RawRoadSection>,
+    /// Depth of the road–soil interface below the free-field surface [m] (default 0), soil
+    /// model 2 of §4.6.1: see [`RoadSection::base_depth_m`].
+    pub base_depth_m: Option<f64>,
 }
 
 /// One `[[road.layers]]` entry.
@@ -79,29 +83,35 @@ impl TryFrom<RawRoad> for RoadSection {
     type Error = RawRoadError;
 
     fn try_from(raw: RawRoad) -> Result<Self, Self::Error> {
-        match (raw.layers.is_empty(), raw.section) {
-            (false, Some(_)) => Err(RawRoadError::LayersXorSection { given: "both" }),
-            (true, None) => Err(RawRoadError::LayersXorSection { given: "neither" }),
-            (true, Some(s)) => Ok(RoadSection::new(
-                raw.width_m,
-                s.bending_stiffness_nm2,
-                s.mass_per_length_kg_m,
-                s.torsional_stiffness_nm2,
-                s.torsional_inertia_kgm,
-            )?),
-            (false, None) => {
-                let layers: Vec<RoadLayer> = raw
-                    .layers
-                    .iter()
-                    .map(|l| RoadLayer {
-                        thickness_m: l.thickness_m,
-                        youngs_modulus_pa: l.youngs_modulus_pa,
-                        poisson_ratio: l.poisson,
-                        density_kg_m3: l.density_kg_m3,
-                    })
-                    .collect();
-                Ok(RoadSection::from_layers(raw.width_m, &layers)?)
-            }
+        let section = section(&raw)?;
+        Ok(section.with_base_depth_m(raw.base_depth_m.unwrap_or(0.0))?)
+    }
+}
+
+/// The beam section of `[road]`: from its layers or its equivalent properties.
+fn section(raw: &RawRoad) -> Result<RoadSection, RawRoadError> {
+    match (raw.layers.is_empty(), raw.section) {
+        (false, Some(_)) => Err(RawRoadError::LayersXorSection { given: "both" }),
+        (true, None) => Err(RawRoadError::LayersXorSection { given: "neither" }),
+        (true, Some(s)) => Ok(RoadSection::new(
+            raw.width_m,
+            s.bending_stiffness_nm2,
+            s.mass_per_length_kg_m,
+            s.torsional_stiffness_nm2,
+            s.torsional_inertia_kgm,
+        )?),
+        (false, None) => {
+            let layers: Vec<RoadLayer> = raw
+                .layers
+                .iter()
+                .map(|l| RoadLayer {
+                    thickness_m: l.thickness_m,
+                    youngs_modulus_pa: l.youngs_modulus_pa,
+                    poisson_ratio: l.poisson,
+                    density_kg_m3: l.density_kg_m3,
+                })
+                .collect();
+            Ok(RoadSection::from_layers(raw.width_m, &layers)?)
         }
     }
 }
@@ -130,6 +140,18 @@ mod tests {
         assert_eq!(
             RoadSection::try_from(both.road),
             Err(RawRoadError::LayersXorSection { given: "both" })
+        );
+        let resting: File = toml::from_str(
+            "[road]\nwidth_m = 3.0\nbase_depth_m = 0.46\n[road.section]\nbending_stiffness_nm2 = 1\nmass_per_length_kg_m = 1\ntorsional_stiffness_nm2 = 1\ntorsional_inertia_kgm = 1\n",
+        )
+        .unwrap();
+        let s = RoadSection::try_from(resting.road.clone()).unwrap();
+        assert_eq!(s.base_depth_m, 0.46);
+        let mut below = resting.road;
+        below.base_depth_m = Some(-0.46);
+        assert_eq!(
+            RoadSection::try_from(below).unwrap_err().to_string(),
+            "road.base_depth_m = -0.46: must be finite and >= 0"
         );
         let unknown = toml::from_str::<File>("[road]\nwidth_m = 3.0\nwidth = 2\n");
         assert!(unknown

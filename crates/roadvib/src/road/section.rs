@@ -92,6 +92,12 @@ pub struct RoadSection {
     pub torsional_stiffness_nm2: f64,
     /// Torsional (polar) mass moment of inertia per unit length ρI_p [kg m].
     pub torsional_inertia_kgm: f64,
+    /// Depth below the free-field surface at which the road rests on the soil [m] (0: on the
+    /// surface). Soil model 2 of report §4.6.1: the road replaces the soil layers above this
+    /// depth, which must be a layer interface of the soil profile; the soil impedance is that
+    /// of the layers below it, and the transfer functions carry the interface tractions at
+    /// this depth to receivers in the full profile ([`crate::transfer::site_transfer`]).
+    pub base_depth_m: f64,
 }
 
 fn check(key: String, value: f64, ok: bool, allowed: &'static str) -> Result<(), RoadError> {
@@ -138,6 +144,22 @@ impl RoadSection {
             mass_per_length_kg_m,
             torsional_stiffness_nm2,
             torsional_inertia_kgm,
+            base_depth_m: 0.0,
+        })
+    }
+
+    /// The same section resting at `base_depth_m` below the free-field surface (see
+    /// [`RoadSection::base_depth_m`]); finite and ≥ 0.
+    pub fn with_base_depth_m(self, base_depth_m: f64) -> Result<Self, RoadError> {
+        check(
+            "road.base_depth_m".into(),
+            base_depth_m,
+            base_depth_m >= 0.0,
+            "finite and >= 0",
+        )?;
+        Ok(Self {
+            base_depth_m,
+            ..self
         })
     }
 

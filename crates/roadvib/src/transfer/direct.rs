@@ -139,9 +139,11 @@ impl Rules {
 /// One group of receivers sharing a kernel: indices into the receiver list and distances.
 pub(crate) struct ReceiverGroup<'a> {
     pub kernel: &'a (dyn AxisymmetricKernel + 'a),
+    /// The kernel is not the impedance (surface) kernel: summed without the asymptote up to
+    /// where `exp(−k |Δz|)` has decayed (buried receivers, loads below the surface).
+    pub own_kernel: bool,
     pub indices: Vec<usize>,
     pub x_m: Vec<f64>,
-    pub depth_m: f64,
 }
 
 /// Everything one frequency needs, fixed over its `k_y`.
@@ -202,24 +204,38 @@ pub(crate) fn direct_frequency(
     let ky_last = ky.last().copied().unwrap_or(0.0);
     // The sums end at the first node beyond their limit: one step dk_x at most.
     let dkx_max = p.wrap_safety_fraction * PI / setup.x_max_m;
-    let table = |kernel, k_end: f64| {
+    let table = |kernel, band: &PoleBand, k_end: f64| {
         KernelTable::new(
             kernel,
-            &band,
+            band,
             w,
             (k_end + dkx_max).hypot(ky_last),
             setup.kernel_points_per_pole_width,
             setup.kernel_points_per_k_hi,
         )
     };
-    let surface_table = table(setup.surface, k_sum);
+    let surface_table = table(setup.surface, &band, k_sum);
+    // Each own kernel is tabulated on its own pole band (its soil may be slower).
+    let own_bands: Vec<Option<PoleBand>> = setup
+        .groups
+        .iter()
+        .map(|g| g.own_kernel.then(|| PoleBand::new(&KernelRef(g.kernel), w)))
+        .collect();
     let buried_tables: Vec<Option<KernelTable>> = setup
         .groups
         .iter()
-        .map(|g| {
-            (g.depth_m > 0.0).then(|| table(g.kernel, k_sum.max(EVANESCENT_NEPERS / g.depth_m)))
+        .zip(&own_bands)
+        .map(|(g, b)| {
+            b.as_ref()
+                .map(|b| table(g.kernel, b, own_sum_end(g, k_sum)))
         })
         .collect();
+    // The image criterion of the k_x step takes the widest band of all kernels.
+    let wide = own_bands.iter().flatten().fold(band, |a, b| PoleBand {
+        k_lo: a.k_lo.min(b.k_lo),
+        k_hi: a.k_hi.max(b.k_hi),
+        relative_width: a.relative_width.min(b.relative_width),
+    });
     let mut values = vec![[zero; 3]; ky.len() * setup.n_receivers];
     let mut bem = BemWorkspace::new(mesh);
     let mut kk_s_at_ky0 = nalgebra::Matrix2::zeros();
@@ -235,8 +251,8 @@ pub(crate) fn direct_frequency(
     let mut t_minus = Vec::with_capacity(n / 2);
     let mut h = Vec::new();
     for (row, &k_y) in ky.iter().enumerate() {
-        let att = (band.relative_width * band.k_lo.max(k_y))
-            .max((k_y * k_y - band.k_hi * band.k_hi).max(0.0).sqrt());
+        let att = (wide.relative_width * wide.k_lo.max(k_y))
+            .max((k_y * k_y - wide.k_hi * wide.k_hi).max(0.0).sqrt());
         let image_length = 2.0 * setup.x_max_m + (1.0 / p.alias_tolerance).ln() / att;
         let dkx = (2.0 * PI / image_length).min(p.wrap_safety_fraction * PI / setup.x_max_m);
         let q = (k_y * k_y + a * a).sqrt();
@@ -306,9 +322,9 @@ pub(crate) fn direct_frequency(
         }
         let t_middle = if n % 2 == 1 { t[n / 2] } else { zero };
         for (group, buried_table) in setup.groups.iter().zip(&buried_tables) {
-            let buried = group.depth_m > 0.0;
+            let buried = group.own_kernel;
             let (m_end, sub_g) = if buried {
-                let k_end = k_sum.max(EVANESCENT_NEPERS / group.depth_m);
+                let k_end = own_sum_end(group, k_sum);
                 ((k_end / dkx).ceil() as usize, Subtraction::none(k_y))
             } else {
                 (m_max, sub)
@@ -392,6 +408,12 @@ pub(crate) fn direct_frequency(
         kk_s_at_ky0,
         warnings,
     })
+}
+
+/// End of the `k` sums of an own kernel: the impedance kernel's `K`, or where `exp(−k |Δz|)`
+/// has decayed by [`EVANESCENT_NEPERS`] (`|Δz|` > 0, checked by the caller).
+fn own_sum_end(group: &ReceiverGroup, k_sum: f64) -> f64 {
+    k_sum.max(EVANESCENT_NEPERS / group.kernel.source_receiver_separation_m())
 }
 
 /// `∫_{−Δ/2}^{Δ/2} exp(i k_x x) dx = 2 sin(k_x Δ/2)/k_x`.

@@ -7,11 +7,14 @@
 //! - `direct`: the default route, element integrals and receivers by direct sums over `k_x`
 //!   ([`GreenRoute::DirectSum`]); the alternative samples [`crate::soil::green_2p5d()`] on cells
 //!   ([`GreenRoute::FftCells`]), and each checks the other in the tests.
+//! - `road_base`: the kernels of a road on the surface or resting below it (soil models 1
+//!   and 2 of §4.6.1).
 //! - [`table`]: [`TransferFunctions`], the tabulated result that owns its axes, its
 //!   interpolation in `k_y` and the inverse transforms to `(x, y, ω)` and to time.
 
 mod direct;
 mod kernel_table;
+mod road_base;
 pub mod site;
 pub mod table;
 

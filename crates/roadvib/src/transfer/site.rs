@@ -54,8 +54,8 @@ use crate::interaction::{BemParams, InteractionError, StripMesh};
 use crate::road::{road_impedance, RoadSection};
 use crate::soil::grid::RAYLEIGH_TO_SHEAR_VELOCITY_MIN;
 use crate::soil::{
-    green_2p5d, AxisymmetricKernel, Green2p5d, Green2p5dParams, GreenError, LayeredKernel,
-    SoilError, SoilProfile, VerticalLoadKernel,
+    green_2p5d, AxisymmetricKernel, Green2p5d, Green2p5dParams, GreenError, SoilError, SoilProfile,
+    VerticalLoadKernel,
 };
 use num_complex::Complex64;
 use rayon::prelude::*;
@@ -208,6 +208,14 @@ pub enum TransferError {
         /// The value \[rad/s\].
         omega: f64,
     },
+    /// The road's base is not at a layer interface of the soil.
+    #[error("road.base_depth_m = {base_depth_m}: must be 0 or the depth of a layer interface of the soil ({interfaces_m:?} m)")]
+    BaseDepthNotAnInterface {
+        /// The depth given \[m\].
+        base_depth_m: f64,
+        /// The soil's layer interfaces \[m\].
+        interfaces_m: Vec<f64>,
+    },
     /// A grid parameter is out of range.
     #[error("{name} = {value} must be {range}")]
     BadParameter {
@@ -246,7 +254,9 @@ impl AxisymmetricKernel for DynKernel<'_> {
 /// circular frequencies `omegas` (> 0, rad/s), on the `k_y` grid of the module doc.
 ///
 /// Builds the surface kernel and one kernel per distinct receiver depth
-/// ([`LayeredKernel`]) and calls [`transfer_with_kernels`].
+/// ([`crate::soil::LayeredKernel`]) and calls [`transfer_with_kernels`]. A road resting below the surface
+/// ([`RoadSection::base_depth_m`] > 0) takes soil model 1 of §4.6.1 for the impedance and
+/// model 2 for the transfer functions (module `road_base`).
 ///
 /// ```
 /// use roadvib::road::RoadSection;
@@ -271,19 +281,11 @@ pub fn site_transfer(
     grid: &TransferGridParams,
 ) -> Result<TransferFunctions, TransferError> {
     validate_receivers(receivers)?;
-    let surface = LayeredKernel::new(soil, 0.0, 0.0)?;
-    let mut depths: Vec<f64> = receivers
-        .iter()
-        .map(|r| r.depth_m)
-        .filter(|&d| d > 0.0)
-        .collect();
-    depths.sort_by(f64::total_cmp);
-    depths.dedup();
-    let buried: Vec<(f64, LayeredKernel)> = depths
-        .iter()
-        .map(|&d| LayeredKernel::new(soil, 0.0, d).map(|k| (d, k)))
-        .collect::<Result<_, _>>()?;
-    let buried_dyn: Vec<(f64, &dyn AxisymmetricKernel)> = buried
+    let depths: Vec<f64> = receivers.iter().map(|r| r.depth_m).collect();
+    let kernels = super::road_base::site_kernels(soil, road, &depths)?;
+    let surface = kernels.impedance;
+    let buried_dyn: Vec<(f64, &dyn AxisymmetricKernel)> = kernels
+        .receivers
         .iter()
         .map(|(d, k)| (*d, k as &dyn AxisymmetricKernel))
         .collect();
@@ -316,6 +318,10 @@ fn validate_receivers(receivers: &[Receiver]) -> Result<(), TransferError> {
 
 /// [`site_transfer`] with the kernels given: `surface` (source and receiver at the surface)
 /// and, for every receiver depth > 0, `(depth_m, kernel from the surface to that depth)`.
+/// An entry for depth 0 serves the surface receivers instead of `surface`, which then serves
+/// the boundary elements only (loads below the free surface, soil model 2 of §4.6.1). Every
+/// entry's source and receiver depths must differ: its sums end where `exp(−k |Δz|)` has
+/// decayed.
 pub fn transfer_with_kernels(
     surface: &dyn AxisymmetricKernel,
     buried: &[(f64, &dyn AxisymmetricKernel)],
@@ -365,6 +371,16 @@ pub fn transfer_with_kernels(
         }
         .into());
     }
+    if let Some((_, k)) = buried
+        .iter()
+        .find(|(_, k)| !(k.source_receiver_separation_m() > 0.0))
+    {
+        return Err(TransferError::BadParameter {
+            name: "source_receiver_separation_m",
+            value: k.source_receiver_separation_m(),
+            range: "> 0 for a receiver kernel",
+        });
+    }
     for r in receivers.iter().filter(|r| r.depth_m > 0.0) {
         if !buried.iter().any(|(d, _)| *d == r.depth_m) {
             return Err(TransferError::BadReceiver {
@@ -384,7 +400,13 @@ pub fn transfer_with_kernels(
         .iter()
         .map(|r| (r.x_m.abs() - half_width_m).max(delta).hypot(r.depth_m))
         .fold(f64::INFINITY, f64::min);
-    let k_hi_per_omega = 1.0 / (RAYLEIGH_TO_SHEAR_VELOCITY_MIN * surface.min_shear_velocity_m_s());
+    // The slowest of all kernels bounds the propagating k_y (a receiver kernel may hold
+    // layers that the impedance soil lacks).
+    let cs_min_m_s = buried
+        .iter()
+        .map(|(_, k)| k.min_shear_velocity_m_s())
+        .fold(surface.min_shear_velocity_m_s(), f64::min);
+    let k_hi_per_omega = 1.0 / (RAYLEIGH_TO_SHEAR_VELOCITY_MIN * cs_min_m_s);
     let groups = receiver_groups(surface, buried, receivers);
     let setup = FrequencySetup {
         surface,
@@ -468,15 +490,20 @@ pub fn transfer_with_kernels(
     })
 }
 
-/// The receivers grouped by kernel: the surface, then one group per depth.
+/// The receivers grouped by kernel: the surface (unless `buried` has a kernel for depth 0),
+/// then one group per depth.
 fn receiver_groups<'a>(
     surface: &'a dyn AxisymmetricKernel,
     buried: &[(f64, &'a dyn AxisymmetricKernel)],
     receivers: &[Receiver],
 ) -> Vec<ReceiverGroup<'a>> {
     let mut groups = Vec::new();
-    let kernels = std::iter::once((0.0, surface)).chain(buried.iter().copied());
-    for (depth_m, kernel) in kernels {
+    let surface_serves_receivers = !buried.iter().any(|(d, _)| *d == 0.0);
+    let kernels = surface_serves_receivers
+        .then_some((0.0, surface, false))
+        .into_iter()
+        .chain(buried.iter().map(|&(d, k)| (d, k, true)));
+    for (depth_m, kernel, own_kernel) in kernels {
         let indices: Vec<usize> = (0..receivers.len())
             .filter(|&i| receivers[i].depth_m == depth_m)
             .collect();
@@ -486,9 +513,9 @@ fn receiver_groups<'a>(
         let x_m = indices.iter().map(|&i| receivers[i].x_m).collect();
         groups.push(ReceiverGroup {
             kernel,
+            own_kernel,
             indices,
             x_m,
-            depth_m,
         });
     }
     groups
@@ -545,14 +572,16 @@ fn frequency_block(
         kk_s.push([bem.kk_s()[(0, 0)], bem.kk_s()[(1, 1)]]);
         tractions[row * n..(row + 1) * n].copy_from_slice(bem.tractions());
     }
-    accumulate(
-        &g,
-        mesh,
-        &tractions,
-        receivers,
-        |r| r.depth_m == 0.0,
-        &mut values,
-    )?;
+    if !buried.iter().any(|(d, _)| *d == 0.0) {
+        accumulate(
+            &g,
+            mesh,
+            &tractions,
+            receivers,
+            |r| r.depth_m == 0.0,
+            &mut values,
+        )?;
+    }
     for &(depth_m, kernel) in buried {
         let gd = green_2p5d(&DynKernel(kernel), ky, w, x_max_m, dx_m, &grid.green)?;
         warnings.extend(gd.warnings.iter().cloned().map(TransferWarning::Green));

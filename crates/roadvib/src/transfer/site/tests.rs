@@ -1,5 +1,6 @@
 use super::*;
-use crate::soil::HomogeneousHalfspace;
+use crate::soil::{HomogeneousHalfspace, LayeredKernel};
+use crate::transfer::Component;
 use std::f64::consts::PI;
 
 /// The report's homogeneous soil (§3.5.1).
@@ -461,4 +462,111 @@ fn buried_receiver_and_layered_kernel() {
     }
     eprintln!("layered vs closed-form kernel: {worst:.2e}");
     assert!(worst < 1e-6, "{worst:.3e}");
+}
+
+/// A 1 m layer with C_s = 100 m/s on the report's half-space (§3.5.1): the soil below 1 m is
+/// that half-space, so a road resting at 1 m has the closed-form impedance soil and receiver
+/// kernels that are slower than it.
+fn slow_top_layer_soil() -> SoilProfile {
+    let layer = crate::soil::Layer {
+        thickness_m: 1.0,
+        density_kg_m3: 1800.0,
+        cs_m_s: 100.0,
+        cp_m_s: 200.0,
+        beta_s: 0.025,
+        beta_p: 0.025,
+    };
+    let base = SoilProfile::report_homogeneous().base().clone();
+    SoilProfile::new(vec![layer], base).expect("valid profile")
+}
+
+/// A road resting at 1 m (soil model 2 of §4.6.1): impedance of the half-space below, the
+/// tractions carried from 1 m depth to the surface receivers.
+///
+/// - Reciprocity (exact): the vertical displacement at the surface for a vertical load at
+///   depth d equals that at depth d for the load at the surface, so h_zz of the surface
+///   receivers equals h_zz of receivers at 1 m with the surface-to-depth kernel and the same
+///   tractions. Both go through the same sums; the kernels come from different source and
+///   receiver nodes of the layer solve, so they agree to rounding: tolerance 1e-8 of the
+///   largest |h_zz| per receiver.
+/// - The two routes (direct sums, FFT cells) agree within 1e-2 as in
+///   `direct_and_fft_routes_agree`.
+/// - The k_y range is that of the slowest kernel (the 100 m/s layer), not of the impedance soil.
+#[test]
+fn road_resting_below_the_surface() {
+    let soil = slow_top_layer_soil();
+    let road = report_road().with_base_depth_m(1.0).expect("valid depth");
+    let at = |depth_m| [8.0, 24.0].map(|x_m| Receiver { x_m, depth_m });
+    let omega = 2.0 * PI * 10.0;
+    let run = |route| {
+        let grid = TransferGridParams {
+            route,
+            ..TransferGridParams::default()
+        };
+        site_transfer(&soil, &road, 0.0, &at(0.0), &[omega], &grid).expect("valid site")
+    };
+    let direct = run(GreenRoute::DirectSum);
+    assert!(
+        direct.info.warnings.is_empty(),
+        "{:?}",
+        direct.info.warnings
+    );
+    let k_slowest = omega / (RAYLEIGH_TO_SHEAR_VELOCITY_MIN * 100.0);
+    assert!(direct.info.ky_max_rad_m[0] >= k_slowest);
+
+    let halfspace = SoilProfile::report_homogeneous();
+    let impedance = LayeredKernel::new(&halfspace, 0.0, 0.0).expect("kernel");
+    let down = LayeredKernel::new(&soil, 0.0, 1.0).expect("kernel");
+    let reciprocal = transfer_with_kernels(
+        &impedance,
+        &[(1.0, &down)],
+        &road,
+        0.0,
+        &at(1.0),
+        &[omega],
+        &TransferGridParams::default(),
+    )
+    .expect("valid site");
+    let z = Component::Z.index();
+    let n = direct.n_ky[0].min(reciprocal.n_ky[0]);
+    for r in 0..2 {
+        let scale = (0..n).fold(0.0_f64, |m, j| m.max(direct.value(0, j, r)[z].norm()));
+        let worst = (0..n).fold(0.0_f64, |m, j| {
+            m.max((direct.value(0, j, r)[z] - reciprocal.value(0, j, r)[z]).norm() / scale)
+        });
+        eprintln!("road at 1 m, reciprocity, receiver {r}: {worst:.2e}");
+        assert!(worst < 1e-8, "receiver {r}: {worst:.3e}");
+    }
+
+    let fft = run(GreenRoute::FftCells);
+    let e = table_difference(&direct, &fft);
+    eprintln!("road at 1 m, direct vs FFT route: {e:.2e}");
+    assert!(e < 1e-2, "{e:.3e}");
+}
+
+/// The road's base must lie on a layer interface: the impedance soil is the profile below it.
+#[test]
+fn road_base_off_an_interface_is_an_error() {
+    let road = report_road().with_base_depth_m(0.5).expect("valid depth");
+    let receivers = [Receiver {
+        x_m: 8.0,
+        depth_m: 0.0,
+    }];
+    let e = site_transfer(
+        &slow_top_layer_soil(),
+        &road,
+        0.0,
+        &receivers,
+        &[2.0 * PI * 10.0],
+        &TransferGridParams::default(),
+    )
+    .unwrap_err();
+    assert_eq!(
+        e,
+        TransferError::BaseDepthNotAnInterface {
+            base_depth_m: 0.5,
+            interfaces_m: vec![1.0]
+        }
+    );
+    assert!(report_road().with_base_depth_m(-0.1).is_err());
 }

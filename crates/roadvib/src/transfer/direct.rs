@@ -33,13 +33,15 @@
 //!
 //! so that evanescent `k_y` (most of the table at low frequencies) need few nodes. Receivers
 //! at a depth use their own kernel, without asymptote (it decays as `exp(−k|Δz|)`), summed
-//! up to `max(K, EVANESCENT_NEPERS/|Δz|)`.
+//! up to `max(K, n_e/|Δz|)`, where their integrand has decayed by the `n_e` nepers
+//! ([`crate::transfer::TransferGridParams::evanescent_nepers`]) beyond which the table drops
+//! evanescent waves in `k_y` as well.
 
 use super::kernel_table::KernelTable;
 use crate::interaction::{BemWorkspace, InteractionError, StripMesh};
 use crate::road::{road_impedance, RoadSection};
 use crate::soil::green_2p5d::{bessel_k0, bessel_k1};
-use crate::soil::grid::{gauss_legendre, Asymptote, PoleBand, EVANESCENT_NEPERS};
+use crate::soil::grid::{gauss_legendre, Asymptote, PoleBand};
 use crate::soil::{AxisymmetricKernel, Green2p5dParams, GreenWarning};
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -158,6 +160,8 @@ pub(crate) struct FrequencySetup<'a> {
     pub n_receivers: usize,
     pub kernel_points_per_pole_width: f64,
     pub kernel_points_per_k_hi: f64,
+    /// Decay `n_e` [nepers] at which the sums of an own kernel end (module doc).
+    pub evanescent_nepers: f64,
 }
 
 /// Results of one frequency.
@@ -227,7 +231,7 @@ pub(crate) fn direct_frequency(
         .zip(&own_bands)
         .map(|(g, b)| {
             b.as_ref()
-                .map(|b| table(g.kernel, b, own_sum_end(g, k_sum)))
+                .map(|b| table(g.kernel, b, own_sum_end(g, k_sum, setup.evanescent_nepers)))
         })
         .collect();
     // The image criterion of the k_x step takes the widest band of all kernels.
@@ -324,7 +328,7 @@ pub(crate) fn direct_frequency(
         for (group, buried_table) in setup.groups.iter().zip(&buried_tables) {
             let buried = group.own_kernel;
             let (m_end, sub_g) = if buried {
-                let k_end = own_sum_end(group, k_sum);
+                let k_end = own_sum_end(group, k_sum, setup.evanescent_nepers);
                 ((k_end / dkx).ceil() as usize, Subtraction::none(k_y))
             } else {
                 (m_max, sub)
@@ -411,9 +415,9 @@ pub(crate) fn direct_frequency(
 }
 
 /// End of the `k` sums of an own kernel: the impedance kernel's `K`, or where `exp(−k |Δz|)`
-/// has decayed by [`EVANESCENT_NEPERS`] (`|Δz|` > 0, checked by the caller).
-fn own_sum_end(group: &ReceiverGroup, k_sum: f64) -> f64 {
-    k_sum.max(EVANESCENT_NEPERS / group.kernel.source_receiver_separation_m())
+/// has decayed by `nepers` (`|Δz|` > 0, checked by the caller).
+fn own_sum_end(group: &ReceiverGroup, k_sum: f64, nepers: f64) -> f64 {
+    k_sum.max(nepers / group.kernel.source_receiver_separation_m())
 }
 
 /// `∫_{−Δ/2}^{Δ/2} exp(i k_x x) dx = 2 sin(k_x Δ/2)/k_x`.

@@ -419,6 +419,7 @@ pub fn transfer_with_kernels(
         n_receivers: receivers.len(),
         kernel_points_per_pole_width: grid.kernel_points_per_pole_width,
         kernel_points_per_k_hi: grid.kernel_points_per_k_hi,
+        evanescent_nepers: grid.evanescent_nepers,
     };
     let surface = DynKernel(surface);
 

@@ -49,7 +49,7 @@ pub(crate) fn soil_below(soil: &SoilProfile, depth_m: f64) -> Result<SoilProfile
     {
         Some(i) => Ok(SoilProfile::new(
             soil.layers()[i + 1..].to_vec(),
-            soil.base().clone(),
+            *soil.base(),
         )?),
         None => Err(TransferError::BaseDepthNotAnInterface {
             base_depth_m: depth_m,

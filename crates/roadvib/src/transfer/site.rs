@@ -59,6 +59,7 @@ use crate::soil::{
 };
 use num_complex::Complex64;
 use rayon::prelude::*;
+use std::cmp::Ordering;
 
 /// Default `k_y` step \[rad/m\]: `2π df / v` of §3.5.2 (`df = 1/20.48 s`, `v = 14 m/s`), the grid
 /// of the moving-load synthesis ([`TransferGridParams::for_moving_load`]). The transfer
@@ -371,10 +372,9 @@ pub fn transfer_with_kernels(
         }
         .into());
     }
-    if let Some((_, k)) = buried
-        .iter()
-        .find(|(_, k)| !(k.source_receiver_separation_m() > 0.0))
-    {
+    if let Some((_, k)) = buried.iter().find(|(_, k)| {
+        k.source_receiver_separation_m().partial_cmp(&0.0) != Some(Ordering::Greater)
+    }) {
         return Err(TransferError::BadParameter {
             name: "source_receiver_separation_m",
             value: k.source_receiver_separation_m(),

@@ -476,7 +476,7 @@ fn slow_top_layer_soil() -> SoilProfile {
         beta_s: 0.025,
         beta_p: 0.025,
     };
-    let base = SoilProfile::report_homogeneous().base().clone();
+    let base = *SoilProfile::report_homogeneous().base();
     SoilProfile::new(vec![layer], base).expect("valid profile")
 }
 

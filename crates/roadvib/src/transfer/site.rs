@@ -255,9 +255,9 @@ impl AxisymmetricKernel for DynKernel<'_> {
 /// circular frequencies `omegas` (> 0, rad/s), on the `k_y` grid of the module doc.
 ///
 /// Builds the surface kernel and one kernel per distinct receiver depth
-/// ([`crate::soil::LayeredKernel`]) and calls [`transfer_with_kernels`]. A road resting below the surface
-/// ([`RoadSection::base_depth_m`] > 0) takes soil model 1 of §4.6.1 for the impedance and
-/// model 2 for the transfer functions (module `road_base`).
+/// ([`crate::soil::LayeredKernel`]) and calls [`transfer_with_kernels`]. A road resting
+/// below the surface ([`RoadSection::base_depth_m`] > 0) takes soil model 1 of §4.6.1 for
+/// the impedance and model 2 for the transfer functions (module `road_base`).
 ///
 /// ```
 /// use roadvib::road::RoadSection;

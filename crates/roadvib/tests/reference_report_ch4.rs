@@ -3,7 +3,7 @@
 //! unevenness's frequency content (§4.2, §4.5.3), the axle hop frequencies of the 4-DOF Volvo
 //! FL6 model that §4.5.3 implies (table 4.2 withholds them), the truck's weighing (table 4.1)
 //! and the passage times of §4.5.1–§4.5.2. The free-field levels need the layered site
-//! (≈ 30 s) and are run by CI through the examples, not here.
+//! (70–100 s of CPU with soil models 1 and 2) and are run by CI through the examples.
 
 use roadvib::profile::Unevenness;
 use roadvib::scenario::{load_source_scenario, SourceScenario};

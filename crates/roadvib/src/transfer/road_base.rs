@@ -66,6 +66,9 @@ pub(crate) fn site_kernels(
     depths_m: &[f64],
 ) -> Result<SiteKernels, TransferError> {
     let base_m = road.base_depth_m;
+    if let Some(&depth_m) = depths_m.iter().find(|&&d| base_m > 0.0 && d == base_m) {
+        return Err(TransferError::ReceiverAtRoadBase { depth_m });
+    }
     let impedance = LayeredKernel::new(&soil_below(soil, base_m)?, 0.0, 0.0)?;
     let mut depths: Vec<f64> = depths_m
         .iter()

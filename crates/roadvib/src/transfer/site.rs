@@ -217,6 +217,12 @@ pub enum TransferError {
         /// The soil's layer interfaces \[m\].
         interfaces_m: Vec<f64>,
     },
+    /// A receiver lies at the depth where the road's loads act.
+    #[error("a receiver at depth {depth_m} m lies on the road's base (road.base_depth_m), where the loads act: give it another depth")]
+    ReceiverAtRoadBase {
+        /// Its depth \[m\].
+        depth_m: f64,
+    },
     /// A grid parameter is out of range.
     #[error("{name} = {value} must be {range}")]
     BadParameter {

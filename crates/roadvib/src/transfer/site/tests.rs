@@ -569,4 +569,21 @@ fn road_base_off_an_interface_is_an_error() {
         }
     );
     assert!(report_road().with_base_depth_m(-0.1).is_err());
+    let road = report_road().with_base_depth_m(1.0).expect("valid depth");
+    let on_base = [Receiver {
+        x_m: 8.0,
+        depth_m: 1.0,
+    }];
+    assert_eq!(
+        site_transfer(
+            &slow_top_layer_soil(),
+            &road,
+            0.0,
+            &on_base,
+            &[2.0 * PI * 10.0],
+            &TransferGridParams::default(),
+        )
+        .unwrap_err(),
+        TransferError::ReceiverAtRoadBase { depth_m: 1.0 }
+    );
 }

@@ -2,12 +2,13 @@
 //! of the site, the moving-load synthesis eq. (2.44) and the peak particle velocities.
 //!
 //! The site's transfer functions are computed apart ([`crate::transfer::site_transfer`]) so
-//! that one site serves many vehicles, profiles and speeds with the same `k_y` step.
+//! that one site serves many vehicles, profiles and speeds: the synthesis runs on the table's
+//! own `k_y` nodes ([`crate::moving_load::moving_load_response_on_nodes`]), whatever speed
+//! their step was chosen for.
 
 use crate::fourier::{Signal, Spectrum};
 use crate::moving_load::{
-    moving_load_response, AxleLoad, MovingLoadError, MovingLoadResponse, SiteTransfer,
-    SynthesisParams,
+    moving_load_response_on_nodes, AxleLoad, MovingLoadError, MovingLoadResponse, SiteTransfer,
 };
 use crate::response::{ppv, PeakRefinement, PpvSummary, ResponseError};
 use crate::scenario::{ScenarioError, SiteScenario, SourceScenario};
@@ -65,6 +66,27 @@ pub fn site_transfer_functions(
     )
 }
 
+/// The grid parameters of `site`'s transfer functions for a vehicle at `speed_m_s`: the
+/// defaults with the `k_y` step of [`SiteScenario::ky_step_rad_m`] (`2π / D` when the
+/// scenario fixes the image distance `D`, else `2π df / v`).
+pub fn site_grid_params(
+    site: &SiteScenario,
+    speed_m_s: f64,
+) -> Result<TransferGridParams, TransferError> {
+    let step = site.ky_step_rad_m(speed_m_s);
+    if !(step.is_finite() && step > 0.0) {
+        return Err(TransferError::BadParameter {
+            name: "ky_step_rad_m",
+            value: step,
+            range: "finite and > 0 (a vehicle speed > 0)",
+        });
+    }
+    Ok(TransferGridParams {
+        ky_step_rad_m: step,
+        ..TransferGridParams::default()
+    })
+}
+
 /// Everything a prediction produces.
 #[derive(Debug, Clone)]
 pub struct Prediction {
@@ -81,12 +103,13 @@ pub struct Prediction {
 }
 
 /// Predicts the free-field vibration of `source` passing over the site whose transfer
-/// functions are `transfer` (computed for `site` with the `k_y` step of `source`'s speed).
+/// functions are `transfer` (computed for `site` on its frequencies, with any `k_y` step: the
+/// images of the loads along the road sit at `2π / dk_y`, and the synthesis warns when they
+/// are too close).
 pub fn predict(
     source: &SourceScenario,
     site: &SiteScenario,
     transfer: &TransferFunctions,
-    synthesis: &SynthesisParams,
 ) -> Result<Prediction, PredictionError> {
     if source.grid.n != site.grid.n || source.grid.dt_s != site.grid.dt_s {
         return Err(PredictionError::GridMismatch {
@@ -113,7 +136,7 @@ pub fn predict(
             y0_m: a.initial_position_m,
         })
         .collect();
-    let response = moving_load_response(&site_tf, &loads, source.speed_m_s, synthesis)?;
+    let response = moving_load_response_on_nodes(&site_tf, &loads, source.speed_m_s)?;
     let velocity = response.velocity_time();
     let ppv = velocity
         .iter()

@@ -3,10 +3,8 @@
 //! end (axle loads → BEM transfer functions → moving-load synthesis), with the examples'
 //! scenario files. One site serves both plateaus (same soil, road, receivers and speed).
 
-use roadvib::moving_load::SynthesisParams;
-use roadvib::prediction::{predict, site_transfer_functions, trrl_estimate_m_s};
+use roadvib::prediction::{predict, site_grid_params, site_transfer_functions, trrl_estimate_m_s};
 use roadvib::scenario::{load_site_scenario, load_source_scenario};
-use roadvib::transfer::TransferGridParams;
 use std::path::Path;
 
 fn example(name: &str) -> std::path::PathBuf {
@@ -25,10 +23,10 @@ fn table_3_2_vertical_ppv() {
     let short = load_source_scenario(&example("plateau_volvo_fe7.toml")).unwrap();
     let long = load_source_scenario(&example("plateau_long_ramps_volvo_fe7.toml")).unwrap();
     let site = load_site_scenario(&example("plateau_volvo_fe7.toml")).unwrap();
-    let grid = TransferGridParams::for_moving_load(short.grid.df_hz(), short.speed_m_s).unwrap();
+    let grid = site_grid_params(&site, short.speed_m_s).unwrap();
     let tf = site_transfer_functions(&site, &grid).unwrap();
-    let p_short = predict(&short, &site, &tf, &SynthesisParams::default()).unwrap();
-    let p_long = predict(&long, &site, &tf, &SynthesisParams::default()).unwrap();
+    let p_short = predict(&short, &site, &tf).unwrap();
+    let p_long = predict(&long, &site, &tf).unwrap();
     let table_short_mm_s = [1.6, 0.9, 0.6, 0.5, 0.4];
     assert_eq!(p_short.ppv.len(), table_short_mm_s.len());
     for ((r, p), t) in site

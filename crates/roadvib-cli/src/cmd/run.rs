@@ -3,10 +3,8 @@
 use crate::output::{ensure_dir, write_atomic, write_csv};
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use roadvib::moving_load::SynthesisParams;
-use roadvib::prediction::{predict, site_transfer_functions, trrl_estimate_m_s};
+use roadvib::prediction::{predict, site_grid_params, site_transfer_functions, trrl_estimate_m_s};
 use roadvib::scenario::{load_site_scenario, load_source_scenario};
-use roadvib::transfer::TransferGridParams;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -72,7 +70,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     let t0 = Instant::now();
     let source = load_source_scenario(&path)?;
     let site = load_site_scenario(&path)?;
-    let grid = TransferGridParams::for_moving_load(source.grid.df_hz(), source.speed_m_s)?;
+    let grid = site_grid_params(&site, source.speed_m_s)?;
     let receivers = site.transfer_receivers();
     // The cache key: every input the transfer functions depend on, printed exactly.
     let key = format!(
@@ -106,7 +104,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     };
     let t_site = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let prediction = predict(&source, &site, &tf, &SynthesisParams::default())?;
+    let prediction = predict(&source, &site, &tf)?;
     let t_synthesis = t1.elapsed().as_secs_f64();
     let mut warnings: Vec<String> = prediction.axle_loads.warnings.clone();
     warnings.extend(tf.info.warnings.iter().map(|w| format!("transfer: {w:?}")));

@@ -54,7 +54,8 @@ pub enum SynthesisWarning {
         /// Receiver frequency where `edge_ratio` is reached [Hz].
         frequency_hz: f64,
     },
-    /// The images of the loads along the road (`D = r v T`) are too close to the receivers.
+    /// The images of the loads along the road (`D = 2π/Δk`, `= r v T` on the emitted grid)
+    /// are too close to the receivers.
     ImagesTooClose {
         /// Image distance `D` [m].
         image_distance_m: f64,
@@ -99,7 +100,7 @@ impl fmt::Display for SynthesisWarning {
                 farthest_distance_m,
             } => write!(
                 f,
-                "images of the loads along the road at {image_distance_m:.1} m, less than {IMAGE_DISTANCE_RATIO} × the farthest source–receiver distance {farthest_distance_m:.1} m: raise the emitted-frequency refinement"
+                "images of the loads along the road at {image_distance_m:.1} m, less than {IMAGE_DISTANCE_RATIO} × the farthest source–receiver distance {farthest_distance_m:.1} m: refine the wavenumber step (the emitted-frequency refinement, or the site table's k_y step: [computation] image_distance_m)"
             ),
             Self::DopplerBeyondNyquist {
                 emitted_hz,
@@ -123,13 +124,14 @@ impl fmt::Display for SynthesisWarning {
 /// Grids used by the synthesis and what they could not resolve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SynthesisInfo {
-    /// Emitted-frequency refinement `r`.
+    /// Emitted-frequency refinement `r` (1 for the synthesis on a table's own nodes).
     pub emitted_refinement: usize,
-    /// Step of the wavenumber grid `Δk = Δω / (r v)` [rad/m].
+    /// Step of the wavenumber grid `Δk` [rad/m]: `Δω / (r v)` on the emitted grid, the
+    /// table's step on its own nodes.
     pub ky_step_rad_m: f64,
     /// Wavenumber range the loads and frequencies need, `(ω_max + ω̃_max)/v` [rad/m].
     pub ky_needed_rad_m: f64,
-    /// Distance of the images along the road, `D = r v T` [m].
+    /// Distance of the images along the road, `D = 2π / Δk` (`= r v T` on the emitted grid) [m].
     pub image_distance_m: f64,
     /// First and last time at which any axle load is active [s].
     pub load_active_s: (f64, f64),
@@ -194,6 +196,9 @@ pub(super) fn assess<T: TransferFunction>(
     ky_needed_rad_m: f64,
     ky_step_rad_m: f64,
 ) -> Result<SynthesisInfo, MovingLoadError> {
+    // Sampling k_y with step Δk repeats every load at D = 2π/Δk along the road (= r v T on
+    // the emitted grid of eq. 2.44).
+    let image_distance_m = 2.0 * std::f64::consts::PI / ky_step_rad_m;
     let grid = axles[0].spectrum.grid;
     let mut warnings = Vec::new();
 
@@ -216,7 +221,6 @@ pub(super) fn assess<T: TransferFunction>(
         }
     }
 
-    let image_distance_m = refinement as f64 * speed_m_s * grid.duration_s();
     if image_distance_m < IMAGE_DISTANCE_RATIO * farthest {
         warnings.push(SynthesisWarning::ImagesTooClose {
             image_distance_m,

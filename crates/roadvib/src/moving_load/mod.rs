@@ -131,6 +131,7 @@
 
 pub mod diagnostics;
 mod emitted;
+pub mod nodes;
 pub mod synthesis;
 pub mod transfer;
 
@@ -142,6 +143,7 @@ mod tests;
 pub mod site;
 
 pub use diagnostics::{SynthesisInfo, SynthesisWarning};
+pub use nodes::moving_load_response_on_nodes;
 pub use site::SiteTransfer;
 pub use synthesis::{moving_load_response, AxleLoad, MovingLoadResponse, SynthesisParams};
 pub use transfer::{KyAxis, Receiver, TransferFunction, TransferTable, KY_PARITY};

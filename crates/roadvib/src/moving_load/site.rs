@@ -61,6 +61,21 @@ impl<'a> SiteTransfer<'a> {
         }
     }
 
+    /// The wrapped table.
+    pub fn table(&self) -> &'a TransferFunctions {
+        self.table
+    }
+
+    /// The time grid of the table's frequencies.
+    pub fn grid(&self) -> TimeGrid {
+        self.grid
+    }
+
+    /// Row of the table for the grid's frequency `m dω` (row 0 also for `m = 0`).
+    pub(super) fn row_of_index(&self, m: usize) -> usize {
+        m.clamp(1, self.table.omega.len()) - 1
+    }
+
     fn row(&self, omega: f64) -> usize {
         let dw = self.grid.omegas()[1];
         let m = (omega / dw).round() as usize;

@@ -114,7 +114,7 @@ fn to_time(spectra: &[[Spectrum; 3]]) -> Vec<[Signal; 3]> {
         .collect()
 }
 
-fn check_inputs<T: TransferFunction>(
+pub(super) fn check_inputs<T: TransferFunction>(
     transfer: &T,
     axles: &[AxleLoad],
     speed_m_s: f64,
@@ -200,7 +200,9 @@ pub fn moving_load_response<T: TransferFunction>(
         .map(|&omega| {
             let ky_max = transfer.ky_max_rad_m(omega);
             (
-                (ky_needed.min(ky_max) / dk).floor() as i64,
+                // The relative 1e-12 keeps a table's last node (k = (n − 1) Δk) that
+                // rounding would put a hair beyond the limit.
+                (ky_needed.min(ky_max) / dk * (1.0 + 1e-12)).floor() as i64,
                 ky_max < ky_needed,
             )
         })

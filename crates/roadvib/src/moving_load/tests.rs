@@ -610,3 +610,132 @@ fn production_size_synthesis_is_finite_and_the_table_matches() {
     println!("tabulated vs direct: max difference {diff:.2e} of the peak");
     assert!(diff < 1e-4, "tabulated vs direct: {diff}");
 }
+
+/// A site table ([`crate::transfer::TransferFunctions`]) of the closed form at `k_y = j dk`
+/// on the one-sided frequencies of `grid` (without ω = 0), up to the evanescent cut-off.
+fn site_table_of(wave: &ScalarWave, grid: TimeGrid, dk: f64) -> crate::transfer::TransferFunctions {
+    use crate::transfer::{TransferFunctions, TransferGridParams, TransferInfo};
+    let omega: Vec<f64> = grid.omegas()[1..].to_vec();
+    let n_rec = wave.receivers.len();
+    let n_ky: Vec<usize> = omega
+        .iter()
+        .map(|&w| (wave.ky_max_rad_m(w) / dk).floor() as usize + 1)
+        .collect();
+    let mut offsets = vec![0];
+    let mut values = Vec::new();
+    for (&w, &n) in omega.iter().zip(&n_ky) {
+        for j in 0..n {
+            for r in 0..n_rec {
+                values.push(wave.eval(r, j as f64 * dk, w));
+            }
+        }
+        offsets.push(values.len());
+    }
+    let n_nodes = values.len() / n_rec;
+    TransferFunctions {
+        receivers: wave
+            .receivers
+            .iter()
+            .map(|r| crate::transfer::Receiver {
+                x_m: r.x_m,
+                depth_m: r.depth_m,
+            })
+            .collect(),
+        x_source_m: wave.source_x_m,
+        ky_step_rad_m: dk,
+        n_ky: n_ky.clone(),
+        offsets,
+        values,
+        soil_impedance: vec![[Complex64::new(0.0, 0.0); 2]; n_nodes],
+        info: TransferInfo {
+            params: TransferGridParams::default(),
+            ky_max_rad_m: n_ky.iter().map(|&n| (n - 1) as f64 * dk).collect(),
+            n_fft: vec![0; omega.len()],
+            dx_m: 0.0,
+            kk_s_at_ky0: vec![nalgebra::Matrix2::zeros(); omega.len()],
+            warnings: Vec::new(),
+        },
+        omega,
+    }
+}
+
+/// Exact property: on a table whose step is the speed's `Δω / v`, every `Ω = ω − k_q v` of
+/// the node route is a record frequency, so eq. (2.43) on the nodes is eq. (2.44) on the
+/// emitted grid term by term; only rounding (the demodulation phases, ≈ 1e-15 × terms)
+/// separates them (measured 3e-16). Tolerance 1e-12 of the peak.
+#[test]
+fn node_route_is_the_emitted_grid_route_at_the_tables_speed() {
+    let grid = TimeGrid::new(512, 0.01, -1.5).unwrap();
+    let speed = 14.0;
+    let receivers = vec![receiver(8.0, 3.0, 0.0), receiver(24.0, -2.0, 1.0)];
+    let wave = site(0.5, receivers, &grid);
+    let dk = 2.0 * PI * grid.df_hz() / speed;
+    let table = site_table_of(&wave, grid, dk);
+    let y: Vec<f64> = wave.receivers.iter().map(|r| r.y_m).collect();
+    let st = SiteTransfer::new(&table, &y, grid, C_M_S);
+    let axles = [
+        AxleLoad {
+            spectrum: spectrum_of(grid, |t| ricker(t, 0.0, 8.0, 2.0e4)),
+            y0_m: 0.0,
+        },
+        AxleLoad {
+            spectrum: spectrum_of(grid, |t| ricker(t, 0.3, 12.0, 1.0e4)),
+            y0_m: -4.0,
+        },
+    ];
+    let emitted = moving_load_response(&st, &axles, speed, &SynthesisParams::default()).unwrap();
+    let nodes = moving_load_response_on_nodes(&st, &axles, speed).unwrap();
+    for (a, b) in nodes.displacement.iter().zip(&emitted.displacement) {
+        let diff = max_relative_difference(&to_signals(a.clone()), &to_signals(b.clone()));
+        println!("node route vs emitted grid at the table's speed: {diff:.2e}");
+        assert!(diff < 1e-12, "{diff}");
+    }
+    assert_eq!(nodes.info.warnings, emitted.info.warnings);
+}
+
+/// A table made for one speed serves another: the node route at v = 10 m/s on a table whose
+/// step is Δω/(3 × 14 m/s) (images at D = 430 m, the step `time_domain_superposition…` needs
+/// at 14 m/s) against the independent quadrature of eq. (2.37) in space and time. Same
+/// loads, receivers and 2 % criterion as that test; what separates the routes is the images
+/// (0.15 % / 0.81 % there at the same D) and the interpolation of ĝ between record
+/// frequencies (≤ 3.5e-5 of Σ|g|dt, module `emitted`). Also at 20 m/s (faster than the table's
+/// 14 m/s: its step is finer than Δω/v at any speed below 42 m/s).
+#[test]
+fn node_route_serves_other_speeds_than_the_tables() {
+    let grid = TimeGrid::new(1024, 0.01, -2.0).unwrap();
+    let x_s = 1.0;
+    let receivers = vec![receiver(8.0, 6.0, 0.0), receiver(24.0, -3.0, 0.0)];
+    let wave = site(x_s, receivers.clone(), &grid);
+    let dk = 2.0 * PI * grid.df_hz() / (3.0 * 14.0);
+    let table = site_table_of(&wave, grid, dk);
+    let y: Vec<f64> = receivers.iter().map(|r| r.y_m).collect();
+    let st = SiteTransfer::new(&table, &y, grid, C_M_S);
+    for speed in [10.0, 20.0] {
+        let (fp, t_rear) = (8.0, 4.0 / speed);
+        let front = move |t: f64| ricker(t, 0.0, fp, 2.0e4);
+        let rear = move |t: f64| ricker(t, t_rear, fp, 1.5e4);
+        let axles = [
+            AxleLoad {
+                spectrum: spectrum_of(grid, front),
+                y0_m: 0.0,
+            },
+            AxleLoad {
+                spectrum: spectrum_of(grid, rear),
+                y0_m: -4.0,
+            },
+        ];
+        let loads: Vec<PathLoad> = vec![(0.0, Box::new(front)), (-4.0, Box::new(rear))];
+        let response = moving_load_response_on_nodes(&st, &axles, speed).unwrap();
+        assert!((response.info.image_distance_m - 2.0 * PI / dk).abs() < 1e-9);
+        for (p, u) in receivers.iter().zip(&response.displacement) {
+            let reference =
+                quadrature_2_37(&wave, *p, &loads, speed, grid, (-0.5, 1.0, grid.dt_s / 4.0));
+            let diff = max_relative_difference(&to_signals(u.clone()), &to_signals(reference));
+            println!(
+                "v = {speed} m/s, x = {} m: node route vs quadrature {diff:.2e} of the peak",
+                p.x_m
+            );
+            assert!(diff < 0.02, "v = {speed}, x = {} m: {diff}", p.x_m);
+        }
+    }
+}

@@ -206,6 +206,9 @@ pub struct SiteScenario {
     pub speed_m_s: Option<f64>,
     /// The time grid (its frequencies are the transfer functions').
     pub grid: TimeGrid,
+    /// `[computation] image_distance_m`, if given: the `k_y` step is then `2π / D` whatever
+    /// the speed.
+    pub image_distance_m: Option<f64>,
     /// The file.
     pub file: PathBuf,
 }
@@ -221,6 +224,16 @@ impl SiteScenario {
                 depth_m: r.depth_m,
             })
             .collect()
+    }
+
+    /// The `k_y` step of the transfer functions [rad/m]: `2π / D` for a given image distance
+    /// `D`, else `2π df / v` for the vehicle speed `speed_m_s` (the step of the wavenumbers
+    /// `(ω − ω̃)/v` of eq. 2.44, the report's choice).
+    pub fn ky_step_rad_m(&self, speed_m_s: f64) -> f64 {
+        match self.image_distance_m {
+            Some(d) => 2.0 * std::f64::consts::PI / d,
+            None => 2.0 * std::f64::consts::PI * self.grid.df_hz() / speed_m_s,
+        }
     }
 
     /// The frequencies of the transfer functions: the grid's one-sided `ω_m`, `m = 1 … N/2`
@@ -253,6 +266,14 @@ pub enum SiteError {
         value: String,
         /// Admissible values.
         allowed: &'static str,
+    },
+    /// `[computation] image_distance_m` is not a positive length.
+    #[error("{file}: computation.image_distance_m = {value}: must be a finite length > 0 m")]
+    ImageDistance {
+        /// The file.
+        file: PathBuf,
+        /// The value.
+        value: f64,
     },
     /// `[computation]` is invalid.
     #[error("{file}: computation.n_samples = {n_samples}, computation.dt_s = {dt_s}: {cause}")]
@@ -342,6 +363,16 @@ pub fn load_site_scenario(path: &Path) -> Result<SiteScenario, ScenarioError> {
             cause,
         })
     })?;
+    let image_distance_m = match computation.image_distance_m {
+        None => None,
+        Some(d) if d.is_finite() && d > 0.0 => Some(d),
+        Some(d) => {
+            return Err(ScenarioError::Site(SiteError::ImageDistance {
+                file: file.clone(),
+                value: d,
+            }))
+        }
+    };
     Ok(SiteScenario {
         soil,
         road,
@@ -349,6 +380,7 @@ pub fn load_site_scenario(path: &Path) -> Result<SiteScenario, ScenarioError> {
         x_source_m: keys.lateral_position_m.unwrap_or(0.0),
         speed_m_s: keys.speed_m_s,
         grid,
+        image_distance_m,
         file,
     })
 }

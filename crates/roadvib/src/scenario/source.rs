@@ -23,6 +23,11 @@ pub struct RawComputation {
     pub n_samples: Option<usize>,
     /// Time step dt [s]; default [`DEFAULT_DT_S`].
     pub dt_s: Option<f64>,
+    /// Distance of the loads' images along the road `D` [m], which fixes the `k_y` step
+    /// `2π / D` of the site's transfer functions; default `v N dt` (the report's choice, the
+    /// step `2π df / v` of the vehicle's speed). Giving it makes the site independent of the
+    /// speed, so that the site cache serves every speed.
+    pub image_distance_m: Option<f64>,
 }
 
 impl RawComputation {

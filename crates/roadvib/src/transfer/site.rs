@@ -90,7 +90,7 @@ pub const DEFAULT_KERNEL_POINTS_PER_K_HI: f64 = 64.0;
 
 /// Extra grid points beyond `k_y,max`, so that the cubic interpolation near the end uses
 /// computed values only.
-const KY_GUARD_POINTS: usize = 2;
+pub(crate) const KY_GUARD_POINTS: usize = 2;
 
 /// A receiver in the free field.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -153,6 +153,55 @@ impl TransferFunctions {
         self.soil_impedance[self.offsets[w] / self.n_receivers() + j]
     }
 
+    /// The table on the coarser step `ky_step_rad_m = M dk_y` (`M` a whole number), as
+    /// [`crate::transfer::site_transfer`] would compute it with that step: every `M`-th node,
+    /// as many per frequency as that step needs to reach `k_y,max(ω)` (which does not depend
+    /// on the step). `None` when the step is not a multiple of this table's (to 1e-9) or the
+    /// table is too short at some frequency. The nodes are the same `(k_y, ω)` up to the
+    /// rounding of `j M dk_y` against `j (M dk_y)`.
+    pub fn with_ky_step(&self, ky_step_rad_m: f64) -> Option<TransferFunctions> {
+        let ratio = ky_step_rad_m / self.ky_step_rad_m;
+        let m = ratio.round();
+        if !(m >= 1.0 && (ratio - m).abs() <= 1e-9 * ratio) {
+            return None;
+        }
+        let m = m as usize;
+        let n_r = self.n_receivers();
+        let mut n_ky = Vec::with_capacity(self.omega.len());
+        for (w, &ky_max) in self.info.ky_max_rad_m.iter().enumerate() {
+            let n = (ky_max / ky_step_rad_m).ceil() as usize + 1 + super::site::KY_GUARD_POINTS;
+            if (n - 1) * m >= self.n_ky[w] {
+                return None;
+            }
+            n_ky.push(n);
+        }
+        let mut offsets = Vec::with_capacity(self.omega.len() + 1);
+        let mut values = Vec::new();
+        let mut soil_impedance = Vec::new();
+        for (w, &n) in n_ky.iter().enumerate() {
+            offsets.push(values.len());
+            for j in 0..n {
+                let start = self.offsets[w] + j * m * n_r;
+                values.extend_from_slice(&self.values[start..start + n_r]);
+                soil_impedance.push(self.soil_impedance(w, j * m));
+            }
+        }
+        offsets.push(values.len());
+        let mut info = self.info.clone();
+        info.params.ky_step_rad_m = ky_step_rad_m;
+        Some(TransferFunctions {
+            receivers: self.receivers.clone(),
+            omega: self.omega.clone(),
+            x_source_m: self.x_source_m,
+            ky_step_rad_m,
+            n_ky,
+            offsets,
+            values,
+            soil_impedance,
+            info,
+        })
+    }
+
     /// `h̃` at any `k_y` \[rad/m\] at frequency index `w`, receiver `r`: cubic interpolation on
     /// the table, parity for `k_y < 0`, zero beyond the last tabulated `k_y`.
     pub fn at_ky(&self, w: usize, r: usize, ky: f64) -> [Complex64; 3] {

@@ -26,7 +26,8 @@
 //! wrap-around in time: the comparisons are then free of both effects rather than merely
 //! tolerant of them. `D = 501.76 m` (r = 7 at 14 m/s) also keeps the images about 20 times
 //! farther than the loads are from the receivers (≤ 26 m), so the periodic problem is close
-//! to the physical one.
+//! to the physical one: at 14 m/s, doubling D (r = 14 on a table of half the step) changes
+//! the displacement by 0.5 % (8 m) and 1.2 % (24 m) of its peak, measured once.
 
 use num_complex::Complex64;
 use roadvib::fourier::{forward_real, inverse_real, Signal, Spectrum, TimeGrid};

@@ -3,7 +3,8 @@
 //! tractions of [`crate::interaction`] and the 2.5D Green's functions of [`crate::soil`].
 //!
 //! - [`site`]: [`site_transfer`], the entry point: the whole `(k_y, ω)` table of one site,
-//!   and the wavenumber grid strategy.
+//!   and the wavenumber grid strategy; [`site_transfer_with_progress`] reports the frequencies
+//!   done as it goes.
 //! - `direct`: the default route, element integrals and receivers by direct sums over `k_x`
 //!   ([`GreenRoute::DirectSum`]); the alternative samples [`crate::soil::green_2p5d()`] on cells
 //!   ([`GreenRoute::FftCells`]), and each checks the other in the tests.
@@ -16,6 +17,8 @@ pub mod site;
 pub mod table;
 
 pub use site::{
-    site_transfer, transfer_with_kernels, GreenRoute, Receiver, TransferError, TransferGridParams,
+    site_transfer, site_transfer_functions_with_progress, site_transfer_with_progress,
+    transfer_with_kernels, transfer_with_kernels_with_progress, GreenRoute, Receiver,
+    TransferError, TransferGridParams,
 };
 pub use table::{Component, TransferFunctions, TransferInfo, TransferWarning};

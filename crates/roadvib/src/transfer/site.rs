@@ -52,6 +52,7 @@ use super::table::{TransferFunctions, TransferInfo, TransferWarning};
 use crate::interaction::bem::{cell_integral, grid_reach_m, BemWorkspace};
 use crate::interaction::{BemParams, InteractionError, StripMesh};
 use crate::road::{road_impedance, RoadSection};
+use crate::scenario::SiteScenario;
 use crate::soil::grid::RAYLEIGH_TO_SHEAR_VELOCITY_MIN;
 use crate::soil::{
     green_2p5d, AxisymmetricKernel, Green2p5d, Green2p5dParams, GreenError, LayeredKernel,
@@ -59,6 +60,7 @@ use crate::soil::{
 };
 use num_complex::Complex64;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Default `k_y` step \[rad/m\]: `2π df / v` of §3.5.2 (`df = 1/20.48 s`, `v = 14 m/s`), the grid
 /// of the moving-load synthesis ([`TransferGridParams::for_moving_load`]). The transfer
@@ -270,6 +272,36 @@ pub fn site_transfer(
     omegas: &[f64],
     grid: &TransferGridParams,
 ) -> Result<TransferFunctions, TransferError> {
+    site_transfer_with_progress(
+        soil,
+        road,
+        x_source_m,
+        receivers,
+        omegas,
+        grid,
+        &no_progress,
+    )
+}
+
+/// A progress report that reports nothing.
+fn no_progress(_done: usize, _total: usize) {}
+
+/// [`site_transfer`] that reports its progress: `progress(done, total)` is called once after
+/// each frequency is finished, from the worker thread that finished it, with `done` the
+/// number of frequencies finished so far and `total = omegas.len()`: on success every value
+/// `1 ..= total` once, not necessarily in order across threads (a failing frequency stops
+/// the reports short). The frequencies are the units of
+/// work: each costs roughly the same (its `k_y` solves grow with ω, the kernel table does
+/// not), so `done / total` tracks the time spent.
+pub fn site_transfer_with_progress(
+    soil: &SoilProfile,
+    road: &RoadSection,
+    x_source_m: f64,
+    receivers: &[Receiver],
+    omegas: &[f64],
+    grid: &TransferGridParams,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<TransferFunctions, TransferError> {
     validate_receivers(receivers)?;
     let surface = LayeredKernel::new(soil, 0.0, 0.0)?;
     let mut depths: Vec<f64> = receivers
@@ -287,7 +319,7 @@ pub fn site_transfer(
         .iter()
         .map(|(d, k)| (*d, k as &dyn AxisymmetricKernel))
         .collect();
-    transfer_with_kernels(
+    transfer_with_kernels_with_progress(
         &surface,
         &buried_dyn,
         road,
@@ -295,6 +327,27 @@ pub fn site_transfer(
         receivers,
         omegas,
         grid,
+        progress,
+    )
+}
+
+/// The transfer functions of a scenario's site (its soil, road, load position `x_S`,
+/// receivers and the frequencies `ω_m`, `m = 1 … N/2` of its grid), reporting progress as
+/// [`site_transfer_with_progress`]: the same table as
+/// [`crate::prediction::site_transfer_functions`].
+pub fn site_transfer_functions_with_progress(
+    site: &SiteScenario,
+    grid: &TransferGridParams,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<TransferFunctions, TransferError> {
+    site_transfer_with_progress(
+        &site.soil,
+        &site.road,
+        site.x_source_m,
+        &site.transfer_receivers(),
+        &site.transfer_omegas(),
+        grid,
+        progress,
     )
 }
 
@@ -324,6 +377,30 @@ pub fn transfer_with_kernels(
     receivers: &[Receiver],
     omegas: &[f64],
     grid: &TransferGridParams,
+) -> Result<TransferFunctions, TransferError> {
+    transfer_with_kernels_with_progress(
+        surface,
+        buried,
+        road,
+        x_source_m,
+        receivers,
+        omegas,
+        grid,
+        &no_progress,
+    )
+}
+
+/// [`transfer_with_kernels`] reporting progress as [`site_transfer_with_progress`].
+#[allow(clippy::too_many_arguments)]
+pub fn transfer_with_kernels_with_progress(
+    surface: &dyn AxisymmetricKernel,
+    buried: &[(f64, &dyn AxisymmetricKernel)],
+    road: &RoadSection,
+    x_source_m: f64,
+    receivers: &[Receiver],
+    omegas: &[f64],
+    grid: &TransferGridParams,
+    progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<TransferFunctions, TransferError> {
     validate_receivers(receivers)?;
     grid.bem.validate()?;
@@ -400,6 +477,7 @@ pub fn transfer_with_kernels(
     };
     let surface = DynKernel(surface);
 
+    let finished = AtomicUsize::new(0);
     let per_frequency: Vec<Result<FrequencyBlock, TransferError>> = omegas
         .par_iter()
         .map(|&omega| {
@@ -407,7 +485,7 @@ pub fn transfer_with_kernels(
             let ky_max = k_hi.hypot(grid.evanescent_nepers / d_min_m);
             let n_ky = (ky_max / grid.ky_step_rad_m).ceil() as usize + 1 + KY_GUARD_POINTS;
             let ky: Vec<f64> = (0..n_ky).map(|j| j as f64 * grid.ky_step_rad_m).collect();
-            match grid.route {
+            let block = match grid.route {
                 GreenRoute::FftCells => frequency_block(
                     &surface, buried, road, &mesh, x_source_m, receivers, omega, &ky, ky_max,
                     x_max_m, dx_m, grid,
@@ -423,7 +501,9 @@ pub fn transfer_with_kernels(
                         warnings: b.warnings.into_iter().map(TransferWarning::Green).collect(),
                     })
                 }
-            }
+            };
+            progress(finished.fetch_add(1, Ordering::Relaxed) + 1, omegas.len());
+            block
         })
         .collect();
 

@@ -462,3 +462,60 @@ fn buried_receiver_and_layered_kernel() {
     eprintln!("layered vs closed-form kernel: {worst:.2e}");
     assert!(worst < 1e-6, "{worst:.3e}");
 }
+
+/// The progress report of [`site_transfer_with_progress`]: one call per frequency, `done`
+/// taking every value 1 … total once and `total` the number of frequencies; the table is the
+/// one [`site_transfer`] computes (same arithmetic, bit for bit), and the scenario sibling
+/// gives the table of [`crate::prediction::site_transfer_functions`].
+#[test]
+fn progress_reports_each_frequency_once_and_changes_nothing() {
+    use crate::fourier::TimeGrid;
+    use crate::scenario::{ReceiverPoint, SiteScenario};
+    use std::sync::Mutex;
+    let site = SiteScenario {
+        soil: SoilProfile::report_homogeneous(),
+        road: report_road(),
+        receivers: vec![ReceiverPoint {
+            x_m: 8.0,
+            y_m: 0.0,
+            depth_m: 0.0,
+        }],
+        x_source_m: 0.75,
+        speed_m_s: Some(14.0),
+        grid: TimeGrid::centred(16, 0.04).expect("valid grid"), // 8 frequencies, 1.56–12.5 Hz
+        file: "inline.toml".into(),
+    };
+    let grid = TransferGridParams::for_moving_load(site.grid.df_hz(), 14.0).expect("valid");
+    let calls = Mutex::new(Vec::new());
+    let record = |done: usize, total: usize| calls.lock().expect("unpoisoned").push((done, total));
+    let omegas = site.transfer_omegas();
+    let receivers = site.transfer_receivers();
+    let with = site_transfer_with_progress(
+        &site.soil,
+        &site.road,
+        site.x_source_m,
+        &receivers,
+        &omegas,
+        &grid,
+        &record,
+    )
+    .expect("valid site");
+    let mut calls = calls.into_inner().expect("unpoisoned");
+    calls.sort_unstable();
+    let expected: Vec<(usize, usize)> = (1..=omegas.len()).map(|d| (d, omegas.len())).collect();
+    assert_eq!(calls, expected);
+    let without = site_transfer(
+        &site.soil,
+        &site.road,
+        site.x_source_m,
+        &receivers,
+        &omegas,
+        &grid,
+    )
+    .expect("valid site");
+    assert_eq!(with, without);
+    let sibling = site_transfer_functions_with_progress(&site, &grid, &|_, _| {}).expect("valid");
+    let prediction = crate::prediction::site_transfer_functions(&site, &grid).expect("valid");
+    assert_eq!(sibling, prediction);
+    assert_eq!(sibling, without);
+}

@@ -4,8 +4,14 @@
 
 mod cache;
 mod cmd;
+mod inputs;
 mod output;
 mod plot;
+mod post;
+mod progress;
+mod run_plots;
+mod run_summary;
+mod run_tables;
 mod values;
 
 use clap::{Parser, Subcommand};
@@ -27,12 +33,35 @@ enum Command {
     /// Predict the free-field vibration of a vehicle passage: axle loads, site transfer
     /// functions, moving-load synthesis, peak particle velocities (report §2.4, §3.5).
     ///
-    /// Writes to --out: summary.json ({"receivers": [{"x_m", "y_m", "depth_m", "ppv_m_s":
-    /// {"x", "y", "z"}, "ppv_vector_m_s", "trrl_ppv_z_m_s"}, …], version, input, timings,
-    /// warnings}, receivers in the scenario's order) and velocity_time.csv, and prints the PPV
-    /// table with the TRRL estimate of eq. (1.1). The site's transfer functions are cached on
-    /// disk under a hash of exactly the site inputs (soil, road, receivers, x_S, grid, k_y step,
-    /// so the speed too): a run that changes only the vehicle or the profile reuses them.
+    /// Prints the PPV table with the TRRL estimate of eq. (1.1) and writes to --out
+    /// (receivers in the scenario's order; columns named by component and position, e.g.
+    /// vz_x8_y0_d0_m_s; CSV files begin with # lines saying what they hold):
+    ///
+    /// summary.json: {"receivers": [{"x_m", "y_m", "depth_m", "ppv_m_s": {"x", "y", "z"},
+    /// "ppv_vector_m_s" (PPV of the vector sum), "trrl_ppv_z_m_s", "v_eff_max_m_s" and
+    /// "v_eff_max_time_s" (running RMS, τ = 0.125 s exponential), "kb_f_max_m_s" (DIN 4150-2
+    /// KB_F,max), "energy_m2_s" (Σ v² dt of each record)}, …], "inputs" (SHA-256 of the scenario's bytes and of a measured profile's
+    /// CSV, and their combination), "roadvib_version", "command_line", "site_from_cache",
+    /// "timings_s" (scenario, site, synthesis, post_processing, outputs, plots, total),
+    /// "third_octave" (band range), "outputs", "warnings", …}; written last.
+    ///
+    /// velocity_time.csv: t_s, then the particle velocity v_x, v_y, v_z [m/s] per receiver.
+    ///
+    /// velocity_spectrum.csv: f_hz (0 … f_max in steps df), then |v(f)| [m/s per Hz = m] per
+    /// receiver and component: the one-sided amplitude of v(f) = ∫ v(t) exp(−i2πft) dt of
+    /// the records above.
+    ///
+    /// third_octave.csv: one-third-octave bands (base-10, IEC 61260-1): band_index, nominal_hz,
+    /// centre_hz, lower_hz, upper_hz, then per receiver and component the band energy
+    /// [(m/s)² s], the RMS over the record [m/s] and its level [dB re 1e-9 m/s]; bands from 1
+    /// Hz (or the lowest band two frequency bins wide) to the highest band below f_max.
+    ///
+    /// With --plot, PNG figures (see --plot). A progress bar on stderr follows the site's
+    /// transfer functions (hidden with --quiet or when stderr is not a terminal).
+    ///
+    /// The site's transfer functions are cached on disk under a hash of exactly the site
+    /// inputs (soil, road, receivers, x_S, grid, k_y step, so the speed too): a run that
+    /// changes only the vehicle or the profile reuses them.
     Run(cmd::run::RunArgs),
     /// Vehicle models: undamped modes and frequency response functions (report §2.2).
     #[command(subcommand)]

@@ -50,6 +50,25 @@ pub struct Figure<'a> {
     pub series: Vec<Series<'a>>,
 }
 
+/// Options of a figure beyond [`Figure`]: the scaling of the horizontal axis and a fixed
+/// vertical range.
+#[derive(Clone, Copy)]
+pub struct Axes {
+    /// Scaling of the horizontal axis (log: non-positive abscissae are dropped).
+    pub x_scale: Scale,
+    /// Vertical range `(low, high)`; curves are clipped to it. Default: the data's range.
+    pub y_range: Option<(f64, f64)>,
+}
+
+impl Default for Axes {
+    fn default() -> Self {
+        Self {
+            x_scale: Scale::Linear,
+            y_range: None,
+        }
+    }
+}
+
 const WIDTH_PX: u32 = 1000;
 const HEIGHT_PX: u32 = 600;
 
@@ -82,6 +101,25 @@ fn tick_label(v: f64) -> String {
     }
 }
 
+/// A tick label of a log axis: only at 1, 2 and 5 times a power of ten (the other ticks of a
+/// decade crowd each other), without decimals a value does not have.
+fn log_tick_label(v: f64) -> String {
+    if !(v > 0.0) {
+        return String::new();
+    }
+    let decade = 10f64.powf(v.log10().floor());
+    let mantissa = v / decade;
+    if [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .any(|m| (mantissa - m).abs() < 1e-6 * m)
+    {
+        let rounded = (mantissa.round() * decade * 1e9).round() / 1e9;
+        format!("{rounded}")
+    } else {
+        String::new()
+    }
+}
+
 /// The index range of the samples worth plotting: where some series exceeds `fraction` of the
 /// overall peak, widened by `margin` samples on each side.
 pub fn active_range(series: &[&[f64]], fraction: f64, margin: usize) -> std::ops::Range<usize> {
@@ -102,9 +140,14 @@ pub fn active_range(series: &[&[f64]], fraction: f64, margin: usize) -> std::ops
 
 /// Draws `figure` to a PNG at `path` (written to a temporary name, then renamed).
 pub fn line_plot(path: &Path, figure: &Figure) -> Result<()> {
+    line_plot_with(path, figure, Axes::default())
+}
+
+/// [`line_plot`] with axis options.
+pub fn line_plot_with(path: &Path, figure: &Figure, axes: Axes) -> Result<()> {
     register_font();
     let tmp = crate::output::temporary_name(path).with_extension("png");
-    let result = draw(&tmp, figure);
+    let result = draw(&tmp, figure, axes);
     match result {
         Ok(()) => std::fs::rename(&tmp, path)
             .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display())),
@@ -115,32 +158,71 @@ pub fn line_plot(path: &Path, figure: &Figure) -> Result<()> {
     }
 }
 
-fn draw(path: &Path, figure: &Figure) -> Result<()> {
+fn draw(path: &Path, figure: &Figure, axes: Axes) -> Result<()> {
     let err = |e: &dyn std::fmt::Display| anyhow!("plot error: {e}");
     let root = BitMapBackend::new(path, (WIDTH_PX, HEIGHT_PX)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
-    let (x0, x1) = range(figure.series.iter().flat_map(|s| s.x.iter().copied()))
-        .ok_or_else(|| anyhow!("nothing to plot"))?;
-    let positive = |v: &f64| figure.y_scale == Scale::Linear || *v > 0.0;
-    let (y0, y1) = range(
+    let x_ok = |v: &f64| axes.x_scale == Scale::Linear || *v > 0.0;
+    let (x0, x1) = range(
         figure
             .series
             .iter()
-            .flat_map(|s| s.y.iter().copied().filter(positive)),
+            .flat_map(|s| s.x.iter().copied().filter(x_ok)),
     )
     .ok_or_else(|| anyhow!("nothing to plot"))?;
+    // A single abscissa widens to ±1, which a log axis cannot show: a decade around it.
+    let (x0, x1) = if axes.x_scale == Scale::Log && x0 <= 0.0 {
+        (x1 / 10.0, x1)
+    } else {
+        (x0, x1)
+    };
+    let positive = |v: &f64| figure.y_scale == Scale::Linear || *v > 0.0;
+    let (y0, y1) = match axes.y_range {
+        Some(r) => r,
+        None => range(
+            figure
+                .series
+                .iter()
+                .flat_map(|s| s.y.iter().copied().filter(positive)),
+        )
+        .ok_or_else(|| anyhow!("nothing to plot"))?,
+    };
+    // Held to a fixed vertical range, so that a curve leaving it runs along the frame
+    // (as a clipped line would) instead of jumping across the gap.
+    let clamp = |y: f64| axes.y_range.map_or(y, |(lo, hi)| y.clamp(lo, hi));
     let mut builder = ChartBuilder::on(&root);
     builder
         .caption(&figure.title, ("sans-serif", 24))
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(80);
-    let palette = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK];
+    // Twelve distinguishable colours (a dense receiver line plots up to twelve curves).
+    let palette = [
+        BLUE,
+        RED,
+        RGBColor(0, 150, 0),
+        MAGENTA,
+        RGBColor(0, 170, 190),
+        BLACK,
+        RGBColor(255, 140, 0),
+        RGBColor(120, 60, 20),
+        RGBColor(128, 128, 128),
+        RGBColor(130, 0, 200),
+        RGBColor(160, 160, 0),
+        RGBColor(0, 90, 90),
+    ];
     macro_rules! finish {
         ($chart:expr) => {{
             let mut chart = $chart;
             chart
                 .configure_mesh()
+                .x_label_formatter(&|v: &f64| {
+                    if axes.x_scale == Scale::Log {
+                        log_tick_label(*v)
+                    } else {
+                        tick_label(*v)
+                    }
+                })
                 .y_label_formatter(&|v: &f64| tick_label(*v))
                 .x_desc(figure.x_label.as_str())
                 .y_desc(figure.y_label.as_str())
@@ -153,7 +235,9 @@ fn draw(path: &Path, figure: &Figure) -> Result<()> {
                     s.x.iter()
                         .copied()
                         .zip(s.y.iter().copied())
-                        .filter(|(_, y)| y.is_finite() && positive(y))
+                        .filter(|(x, y)| x.is_finite() && x_ok(x) && y.is_finite())
+                        .map(|(x, y)| (x, clamp(y)))
+                        .filter(|(_, y)| positive(y))
                         .collect();
                 chart
                     .draw_series(LineSeries::new(points, color.stroke_width(2)))
@@ -172,17 +256,49 @@ fn draw(path: &Path, figure: &Figure) -> Result<()> {
                 .map_err(|e| err(&e))?;
         }};
     }
-    match figure.y_scale {
-        Scale::Linear => {
-            let pad = 0.05 * (y1 - y0);
-            finish!(builder
-                .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
-                .map_err(|e| err(&e))?)
-        }
-        Scale::Log => finish!(builder
-            .build_cartesian_2d(x0..x1, (y0..y1 * 1.5).log_scale())
+    let pad = if axes.y_range.is_some() {
+        0.0
+    } else {
+        0.05 * (y1 - y0)
+    };
+    let log_top = if axes.y_range.is_some() { 1.0 } else { 1.5 };
+    match (axes.x_scale, figure.y_scale) {
+        (Scale::Linear, Scale::Linear) => finish!(builder
+            .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
+            .map_err(|e| err(&e))?),
+        (Scale::Linear, Scale::Log) => finish!(builder
+            .build_cartesian_2d(x0..x1, (y0..y1 * log_top).log_scale())
+            .map_err(|e| err(&e))?),
+        (Scale::Log, Scale::Linear) => finish!(builder
+            .build_cartesian_2d((x0..x1).log_scale(), (y0 - pad)..(y1 + pad))
+            .map_err(|e| err(&e))?),
+        (Scale::Log, Scale::Log) => finish!(builder
+            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1 * log_top).log_scale())
             .map_err(|e| err(&e))?),
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log_ticks_label_one_two_five_only() {
+        for (v, label) in [
+            (1.0, "1"),
+            (2.0, "2"),
+            (5.0, "5"),
+            (10.0, "10"),
+            (20.0, "20"),
+            (0.2, "0.2"),
+            (0.05, "0.05"),
+            (3.0, ""),
+            (9.0, ""),
+            (0.0, ""),
+        ] {
+            assert_eq!(log_tick_label(v), label, "{v}");
+        }
+    }
 }

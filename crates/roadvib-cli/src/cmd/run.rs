@@ -1,13 +1,20 @@
 //! `roadvib run`: the prediction end to end (report §2.4, §3.5).
 
-use crate::output::{ensure_dir, write_atomic, write_csv};
+use crate::output::{ensure_dir, write_atomic};
+use crate::progress::Progress;
+use crate::run_plots::{write_plots, MAX_PLOTTED_RECEIVERS};
+use crate::run_summary::{write_summary, RunInfo, Timings};
+use crate::run_tables::{
+    write_third_octave, write_velocity_spectrum, write_velocity_time, THIRD_OCTAVE_CSV,
+    VELOCITY_SPECTRUM_CSV, VELOCITY_TIME_CSV,
+};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use roadvib::moving_load::SynthesisParams;
-use roadvib::prediction::{predict, site_transfer_functions, trrl_estimate_m_s};
-use roadvib::scenario::{load_site_scenario, load_source_scenario};
-use roadvib::transfer::TransferGridParams;
-use std::path::{Path, PathBuf};
+use roadvib::prediction::{predict, trrl_estimate_m_s};
+use roadvib::scenario::{load_site_scenario, load_source_scenario, SiteScenario};
+use roadvib::transfer::{TransferError, TransferFunctions, TransferGridParams};
+use std::path::PathBuf;
 use std::time::Instant;
 
 /// Built-in examples of `run`: (name, file in `examples/`, its text).
@@ -30,8 +37,14 @@ pub struct RunArgs {
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
-    /// Also draw PNG plots: PPV against distance with the TRRL estimate, and the vertical
-    /// velocity time histories.
+    /// Also draw PNG figures: ppv_distance.png (PPV against distance, with the TRRL
+    /// estimate), velocity_z.png (v_z of all receivers), velocity_rNN_xXm_yYm_dDm.png (v_x,
+    /// v_y, v_z of receiver NN, counted from 0 in the scenario's order),
+    /// velocity_spectrum_{x,y,z}.png (|v(f)| of all receivers, per component) and
+    /// third_octave_z.png (band levels of v_z). With more than 12 receivers only 12, evenly
+    /// spaced from the first to the last, get a figure of their own and a curve in the
+    /// figures of all receivers (a note on stderr names them); the CSV files hold every
+    /// receiver.
     #[arg(long)]
     plot: bool,
     /// Folder of the site cache (default: $ROADVIB_CACHE_DIR, else $XDG_CACHE_HOME/roadvib,
@@ -41,13 +54,16 @@ pub struct RunArgs {
     /// Compute the site's transfer functions even if a cached copy exists, and store nothing.
     #[arg(long)]
     no_cache: bool,
-    /// Print nothing but errors and warnings.
+    /// Print nothing but errors and warnings: no table, no notes, no progress bar (the bar
+    /// is also hidden when stderr is not a terminal).
     #[arg(long)]
     quiet: bool,
 }
 
 /// Runs `run`.
 pub fn run(args: RunArgs) -> Result<()> {
+    let t_start = Instant::now();
+    let progress = Progress::new(args.quiet);
     let (path, _tmp) = match (&args.scenario, &args.example) {
         (Some(p), None) => (p.clone(), None),
         (None, Some(name)) => {
@@ -69,45 +85,33 @@ pub fn run(args: RunArgs) -> Result<()> {
         }
         _ => bail!("give a SCENARIO file or --example NAME"),
     };
-    let t0 = Instant::now();
+    let mut timings = Timings::default();
+
+    let t = Instant::now();
     let source = load_source_scenario(&path)?;
     let site = load_site_scenario(&path)?;
+    let inputs = crate::inputs::input_files(&path)?;
+    timings.scenario_s = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
     let grid = TransferGridParams::for_moving_load(source.grid.df_hz(), source.speed_m_s)?;
-    let receivers = site.transfer_receivers();
-    // The cache key: every input the transfer functions depend on, printed exactly.
-    let key = format!(
-        "roadvib {}\nsoil {:?}\nroad {:?}\nreceivers {:?}\nx_source_m {:?}\nn {} dt_s {:?}\ngrid {:?}",
-        env!("CARGO_PKG_VERSION"),
-        site.soil,
-        site.road,
-        receivers,
-        site.x_source_m,
-        site.grid.n,
-        site.grid.dt_s,
-        grid
-    );
-    let cache = (!args.no_cache).then(|| crate::cache::cache_dir(args.cache_dir.as_deref()));
-    let cached = cache
-        .as_deref()
-        .and_then(|dir| crate::cache::load(dir, &key, &grid));
-    let from_cache = cached.is_some();
-    let tf = match cached {
-        Some(tf) => tf,
-        None => {
-            let tf =
-                site_transfer_functions(&site, &grid).context("transfer functions of the site")?;
-            if let Some(dir) = cache.as_deref() {
-                if let Err(e) = crate::cache::store(dir, &key, &tf) {
-                    eprintln!("warning: the site cache could not be written: {e:#}");
-                }
-            }
-            tf
-        }
-    };
-    let t_site = t0.elapsed().as_secs_f64();
-    let t1 = Instant::now();
-    let prediction = predict(&source, &site, &tf, &SynthesisParams::default())?;
-    let t_synthesis = t1.elapsed().as_secs_f64();
+    let (tf, from_cache) = site_transfer_cached(&args, &site, &grid, || {
+        crate::progress::site_transfer_functions(&progress, &site, &grid)
+    })?;
+    timings.site_s = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let prediction = progress.spinner("moving-load synthesis", || {
+        predict(&source, &site, &tf, &SynthesisParams::default())
+    })?;
+    timings.synthesis_s = t.elapsed().as_secs_f64();
+
+    let t = Instant::now();
+    let post = progress.spinner("spectra, one-third octaves, running RMS", || {
+        crate::post::post_process(&prediction.velocity)
+    })?;
+    timings.post_processing_s = t.elapsed().as_secs_f64();
+
     let mut warnings: Vec<String> = prediction.axle_loads.warnings.clone();
     warnings.extend(tf.info.warnings.iter().map(|w| format!("transfer: {w:?}")));
     warnings.extend(
@@ -118,31 +122,85 @@ pub fn run(args: RunArgs) -> Result<()> {
             .iter()
             .map(|w| format!("synthesis: {w:?}")),
     );
+    warnings.extend(post.warnings.iter().cloned());
+    if post.band_range.is_none() {
+        warnings.push(format!(
+            "no one-third-octave band is resolved by the record (df = {} Hz, f_max = {} Hz): {THIRD_OCTAVE_CSV} not written",
+            source.grid.df_hz(),
+            source.grid.f_max_hz()
+        ));
+    }
     for w in &warnings {
         eprintln!("warning: {w}");
     }
+
     ensure_dir(&args.out)?;
-    write_outputs(
+    let t = Instant::now();
+    let title = format!(
+        "roadvib {} run: {}",
+        env!("CARGO_PKG_VERSION"),
+        path.display()
+    );
+    let mut outputs: Vec<String> = Vec::new();
+    progress.spinner("writing the tables", || -> Result<()> {
+        write_velocity_time(&args.out, &title, &site.receivers, &prediction.velocity)?;
+        outputs.push(VELOCITY_TIME_CSV.into());
+        write_velocity_spectrum(&args.out, &title, &site.receivers, &post)?;
+        outputs.push(VELOCITY_SPECTRUM_CSV.into());
+        if write_third_octave(&args.out, &title, &site.receivers, &post)? {
+            outputs.push(THIRD_OCTAVE_CSV.into());
+        }
+        Ok(())
+    })?;
+    timings.outputs_s = t.elapsed().as_secs_f64();
+
+    let mut plotted = None;
+    if args.plot {
+        let n = site.receivers.len();
+        if n > MAX_PLOTTED_RECEIVERS && !args.quiet {
+            eprintln!(
+                "note: {n} receivers: figures for {MAX_PLOTTED_RECEIVERS} of them, evenly spaced (indices in summary.json, plotted_receivers); the CSV files hold all"
+            );
+        }
+        let t = Instant::now();
+        let (files, chosen) = progress.spinner("drawing the figures", || {
+            write_plots(&args.out, &source, &site, &prediction, &post)
+        })?;
+        timings.plots_s = t.elapsed().as_secs_f64();
+        outputs.extend(
+            files
+                .iter()
+                .filter_map(|f| f.file_name())
+                .map(|f| f.to_string_lossy().into_owned()),
+        );
+        plotted = Some(chosen);
+    }
+    timings.total_s = t_start.elapsed().as_secs_f64();
+    write_summary(
         &args.out,
-        &path,
         &source,
         &site,
         &prediction,
-        &warnings,
-        t_site,
-        t_synthesis,
+        &post,
+        &RunInfo {
+            scenario: &path,
+            inputs: &inputs,
+            site_from_cache: from_cache,
+            timings,
+            outputs: &outputs,
+            plotted_receivers: plotted.as_deref(),
+            warnings: &warnings,
+        },
     )?;
-    if args.plot {
-        write_plots(&args.out, &source, &site, &prediction)?;
-    }
+
     if !args.quiet {
         println!(
             "{} at {} m/s; site {:.2} s{}, synthesis {:.2} s",
             source.vehicle.name(),
             source.speed_m_s,
-            t_site,
+            timings.site_s,
             if from_cache { " (cached)" } else { "" },
-            t_synthesis
+            timings.synthesis_s
         );
         println!(
             "{:>8} {:>8} {:>8}  {:>10} {:>10} {:>10}  {:>10}",
@@ -168,155 +226,47 @@ pub fn run(args: RunArgs) -> Result<()> {
     Ok(())
 }
 
-fn write_plots(
-    dir: &Path,
-    source: &roadvib::scenario::SourceScenario,
-    site: &roadvib::scenario::SiteScenario,
-    p: &roadvib::prediction::Prediction,
-) -> Result<()> {
-    use crate::plot::{line_plot, Figure, Scale, Series};
-    let x: Vec<f64> = site.receivers.iter().map(|r| r.x_m).collect();
-    let mm = |v: f64| v * MM_PER_M;
-    let mut series = vec![
-        Series {
-            label: "PPV z".into(),
-            x: &x,
-            y: p.ppv.iter().map(|q| mm(q.z.ppv_m_s)).collect(),
-        },
-        Series {
-            label: "PPV x".into(),
-            x: &x,
-            y: p.ppv.iter().map(|q| mm(q.x.ppv_m_s)).collect(),
-        },
-        Series {
-            label: "PPV y".into(),
-            x: &x,
-            y: p.ppv.iter().map(|q| mm(q.y.ppv_m_s)).collect(),
-        },
-    ];
-    let trrl: Vec<f64> = site
-        .receivers
-        .iter()
-        .map(|r| trrl_estimate_m_s(source, site.x_source_m, r).map_or(f64::NAN, mm))
-        .collect();
-    if trrl.iter().any(|v| v.is_finite()) {
-        series.push(Series {
-            label: "TRRL eq. (1.1), z".into(),
-            x: &x,
-            y: trrl,
-        });
-    }
-    line_plot(
-        &dir.join("ppv_distance.png"),
-        &Figure {
-            title: format!(
-                "Peak particle velocity, {} at {} m/s",
-                source.vehicle.name(),
-                source.speed_m_s
-            ),
-            x_label: "distance from the road axis x [m]".into(),
-            y_label: "PPV [mm/s]".into(),
-            y_scale: Scale::Log,
-            series,
-        },
-    )?;
-    let vz: Vec<&[f64]> = p.velocity.iter().map(|v| v[2].values.as_slice()).collect();
-    let margin = (PLOT_MARGIN_S / source.grid.dt_s).ceil() as usize;
-    let window = crate::plot::active_range(&vz, PLOT_WINDOW_FRACTION, margin);
-    let times = source.grid.times_s()[window.clone()].to_vec();
-    let series = site
-        .receivers
-        .iter()
-        .zip(&p.velocity)
-        .map(|(r, v)| Series {
-            label: format!("x = {} m", r.x_m),
-            x: &times,
-            y: v[2].values[window.clone()].iter().map(|&u| mm(u)).collect(),
-        })
-        .collect();
-    line_plot(
-        &dir.join("velocity_z.png"),
-        &Figure {
-            title: "Vertical free-field velocity".into(),
-            x_label: "time t [s]".into(),
-            y_label: "v_z [mm/s]".into(),
-            y_scale: Scale::Linear,
-            series,
-        },
-    )
+/// The site's transfer functions from the cache, or computed by `compute` and stored; and
+/// whether they came from the cache.
+fn site_transfer_cached(
+    args: &RunArgs,
+    site: &SiteScenario,
+    grid: &TransferGridParams,
+    compute: impl FnOnce() -> Result<TransferFunctions, TransferError>,
+) -> Result<(TransferFunctions, bool)> {
+    let grid = *grid;
+    let receivers = site.transfer_receivers();
+    // The cache key: every input the transfer functions depend on, printed exactly.
+    let key = format!(
+        "roadvib {}\nsoil {:?}\nroad {:?}\nreceivers {:?}\nx_source_m {:?}\nn {} dt_s {:?}\ngrid {:?}",
+        env!("CARGO_PKG_VERSION"),
+        site.soil,
+        site.road,
+        receivers,
+        site.x_source_m,
+        site.grid.n,
+        site.grid.dt_s,
+        grid
+    );
+    let cache = (!args.no_cache).then(|| crate::cache::cache_dir(args.cache_dir.as_deref()));
+    let cached = cache
+        .as_deref()
+        .and_then(|dir| crate::cache::load(dir, &key, &grid));
+    let from_cache = cached.is_some();
+    let tf = match cached {
+        Some(tf) => tf,
+        None => {
+            let tf = compute().context("transfer functions of the site")?;
+            if let Some(dir) = cache.as_deref() {
+                if let Err(e) = crate::cache::store(dir, &key, &tf) {
+                    eprintln!("warning: the site cache could not be written: {e:#}");
+                }
+            }
+            tf
+        }
+    };
+    Ok((tf, from_cache))
 }
-
-/// Velocities below this fraction of the peak are left out of the time plot's window.
-const PLOT_WINDOW_FRACTION: f64 = 0.01;
-/// Margin on both sides of the plotted window [s].
-const PLOT_MARGIN_S: f64 = 0.5;
 
 /// mm per m, for the human-facing table.
 const MM_PER_M: f64 = 1e3;
-
-#[allow(clippy::too_many_arguments)]
-fn write_outputs(
-    dir: &Path,
-    scenario: &Path,
-    source: &roadvib::scenario::SourceScenario,
-    site: &roadvib::scenario::SiteScenario,
-    p: &roadvib::prediction::Prediction,
-    warnings: &[String],
-    t_site: f64,
-    t_synthesis: f64,
-) -> Result<()> {
-    let version = env!("CARGO_PKG_VERSION");
-    let receivers: Vec<serde_json::Value> = site
-        .receivers
-        .iter()
-        .zip(&p.ppv)
-        .map(|(r, ppv)| {
-            serde_json::json!({
-                "x_m": r.x_m, "y_m": r.y_m, "depth_m": r.depth_m,
-                "ppv_m_s": {"x": ppv.x.ppv_m_s, "y": ppv.y.ppv_m_s, "z": ppv.z.ppv_m_s},
-                "ppv_vector_m_s": ppv.vector_sum.ppv_m_s,
-                "trrl_ppv_z_m_s": trrl_estimate_m_s(source, site.x_source_m, r),
-            })
-        })
-        .collect();
-    let json = serde_json::json!({
-        "receivers": receivers,
-        "roadvib_version": version,
-        "input": scenario.display().to_string(),
-        "vehicle": source.vehicle.name(),
-        "speed_m_s": source.speed_m_s,
-        "x_source_m": site.x_source_m,
-        "n_samples": source.grid.n,
-        "dt_s": source.grid.dt_s,
-        "trrl": {"s": 0.94, "n": -0.74, "wheel_paths": "both", "note": "report eq. (1.1), medium-stiff sandy soil (§3.5.2)"},
-        "timings_s": {"site": t_site, "synthesis": t_synthesis},
-        "warnings": warnings,
-    });
-    write_atomic(&dir.join("summary.json"), |out| {
-        writeln!(out, "{}", serde_json::to_string_pretty(&json)?)?;
-        Ok(())
-    })?;
-    let times = source.grid.times_s();
-    let mut header = vec!["t_s".to_string()];
-    for r in &site.receivers {
-        for c in ["x", "y", "z"] {
-            header.push(format!("v{c}_x{}_y{}_d{}_m_s", r.x_m, r.y_m, r.depth_m));
-        }
-    }
-    let h: Vec<&str> = header.iter().map(String::as_str).collect();
-    write_csv(
-        &dir.join("velocity_time.csv"),
-        &[
-            format!("roadvib {version} run: {}", scenario.display()),
-            "free-field particle velocity [m/s] per receiver, components x (across), y (along), z (up)".into(),
-        ],
-        &h,
-        (0..times.len()).map(|j| {
-            let mut row = vec![times[j]];
-            for v in &p.velocity {
-                row.extend(v.iter().map(|s| s.values[j]));
-            }
-            row
-        }),
-    )
-}

@@ -4,7 +4,6 @@ use crate::output::{ensure_dir, write_atomic, write_csv, write_npy, NpyData};
 use anyhow::{bail, Context, Result};
 use clap::{Args, Subcommand};
 use num_complex::Complex64;
-use roadvib::prediction::site_transfer_functions;
 use roadvib::scenario::load_site_scenario;
 use roadvib::transfer::TransferGridParams;
 use std::f64::consts::PI;
@@ -29,7 +28,8 @@ pub enum SiteCommand {
     /// (rows, 3) = h_zx, h_zy, h_zz; transfer_axes.npy: float64 (rows, 4) = f_hz, ky_rad_m,
     /// x_m, depth_m; soil_impedance.npy: complex128 (rows, 2); soil_impedance_axes.npy:
     /// float64 (rows, 2) = f_hz, ky_rad_m), impulse_responses.csv (t_s and h_zx, h_zy, h_zz
-    /// [m/N s] per receiver at y = 0, for inspection) and site_summary.json.
+    /// [m/N s] per receiver at y = 0, for inspection) and site_summary.json. A progress bar
+    /// on stderr follows the frequencies.
     Transfer(TransferArgs),
 }
 
@@ -45,7 +45,8 @@ pub struct TransferArgs {
     /// Output folder.
     #[arg(long)]
     out: PathBuf,
-    /// Print nothing but errors and warnings.
+    /// Print nothing but errors and warnings (and no progress bar; the bar is also hidden
+    /// when stderr is not a terminal).
     #[arg(long)]
     quiet: bool,
 }
@@ -71,12 +72,14 @@ fn transfer(args: TransferArgs) -> Result<()> {
     }
     let grid = TransferGridParams::for_moving_load(site.grid.df_hz(), speed)?;
     let start = Instant::now();
-    let tf = site_transfer_functions(&site, &grid).with_context(|| {
-        format!(
-            "transfer functions of the site of {}",
-            args.scenario.display()
-        )
-    })?;
+    let progress = crate::progress::Progress::new(args.quiet);
+    let tf =
+        crate::progress::site_transfer_functions(&progress, &site, &grid).with_context(|| {
+            format!(
+                "transfer functions of the site of {}",
+                args.scenario.display()
+            )
+        })?;
     let seconds = start.elapsed().as_secs_f64();
     for w in &tf.info.warnings {
         eprintln!("warning: {w:?}");

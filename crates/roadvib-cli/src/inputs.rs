@@ -1,0 +1,137 @@
+//! The inputs' fingerprint of a run: SHA-256 (FIPS 180-4) of the scenario file's bytes and of
+//! every file it references, so that a result can be traced to exactly the inputs that
+//! produced it. The scenario tables are inline except a measured profile's CSV
+//! (`[profile] file`, resolved against the scenario's folder as the loader does); that is the
+//! only file reference the loaders know ([`REFERENCE_KEYS`]).
+
+use anyhow::{Context, Result};
+use sha2::{Digest, Sha256};
+use std::path::{Path, PathBuf};
+
+/// `(table, key)` of the scenario keys that name another input file.
+pub const REFERENCE_KEYS: [(&str, &str); 1] = [("profile", "file")];
+
+/// One input file and its digest.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct InputFile {
+    /// What the file is: `scenario`, or the dotted key that references it.
+    pub role: String,
+    /// The path as read.
+    pub path: PathBuf,
+    /// Its size [bytes].
+    pub size_bytes: usize,
+    /// SHA-256 of its bytes, lowercase hex.
+    pub sha256: String,
+}
+
+/// Lowercase hex SHA-256 of `bytes`.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// The digest of the file at `path`, and its bytes.
+fn digest_file(role: String, path: PathBuf) -> Result<(InputFile, Vec<u8>)> {
+    let bytes = std::fs::read(&path).with_context(|| format!("cannot read {}", path.display()))?;
+    let file = InputFile {
+        role,
+        size_bytes: bytes.len(),
+        sha256: sha256_hex(&bytes),
+        path,
+    };
+    Ok((file, bytes))
+}
+
+/// The scenario file and the files it references, each with its digest (scenario first, then
+/// [`REFERENCE_KEYS`] in order). Errors when a file cannot be read or the scenario is not
+/// TOML (the loaders have read it already, so this is not expected).
+pub fn input_files(scenario: &Path) -> Result<Vec<InputFile>> {
+    let (main, bytes) = digest_file("scenario".into(), scenario.to_path_buf())?;
+    // The references are read from the very bytes that were hashed.
+    let doc: toml::Table = std::str::from_utf8(&bytes)
+        .map_err(anyhow::Error::from)
+        .and_then(|text| Ok(toml::from_str(text)?))
+        .with_context(|| format!("{}: not a TOML file", scenario.display()))?;
+    let base_dir = scenario.parent().unwrap_or(Path::new("."));
+    let mut files = vec![main];
+    for (table, key) in REFERENCE_KEYS {
+        if let Some(file) = doc
+            .get(table)
+            .and_then(|t| t.get(key))
+            .and_then(|v| v.as_str())
+        {
+            files.push(digest_file(format!("{table}.{key}"), base_dir.join(file))?.0);
+        }
+    }
+    Ok(files)
+}
+
+/// The combined digest of a run's inputs: SHA-256 of the text with one line
+/// `"<sha256 hex>  <role>\n"` per file, in the order of [`input_files`]. Paths are left out,
+/// so the same bytes give the same digest wherever the files lie; for a scenario alone it is
+/// `printf '%s  scenario\n' "$(sha256sum < FILE | cut -c1-64)" | sha256sum`.
+pub fn combined_sha256(files: &[InputFile]) -> String {
+    let text: String = files
+        .iter()
+        .map(|f| format!("{}  {}\n", f.sha256, f.role))
+        .collect();
+    sha256_hex(text.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// FIPS 180-2, appendix B.1 and B.2: the one-block and two-block messages.
+    #[test]
+    fn sha256_matches_the_fips_examples() {
+        assert_eq!(
+            sha256_hex(b"abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+        assert_eq!(
+            sha256_hex(b"abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1"
+        );
+    }
+
+    /// A measured profile's CSV is found relative to the scenario and enters the combined
+    /// digest; a one-byte change of either file changes it, the same bytes elsewhere do not.
+    #[test]
+    fn referenced_files_enter_the_digest() {
+        let dir = std::env::temp_dir().join(format!("roadvib-inputs-{}", std::process::id()));
+        let sub = dir.join("a");
+        std::fs::create_dir_all(&sub).unwrap();
+        let scenario = sub.join("s.toml");
+        std::fs::write(
+            &scenario,
+            "[profile]\nshape = \"measured\"\nfile = \"p.csv\"\n",
+        )
+        .unwrap();
+        std::fs::write(sub.join("p.csv"), "y_m,u_m\n0,0\n1,0.01\n2,0\n").unwrap();
+        let files = input_files(&scenario).unwrap();
+        assert_eq!(files.len(), 2);
+        assert_eq!(files[1].role, "profile.file");
+        assert_eq!(files[1].path, sub.join("p.csv"));
+        assert_eq!(files[1].size_bytes, 24);
+        let before = combined_sha256(&files);
+        std::fs::write(sub.join("p.csv"), "y_m,u_m\n0,0\n1,0.02\n2,0\n").unwrap();
+        let after = combined_sha256(&input_files(&scenario).unwrap());
+        assert_ne!(before, after);
+        // The same two files in another folder: the same digest.
+        let other = dir.join("b");
+        std::fs::create_dir_all(&other).unwrap();
+        std::fs::copy(&scenario, other.join("s.toml")).unwrap();
+        std::fs::copy(sub.join("p.csv"), other.join("p.csv")).unwrap();
+        assert_eq!(
+            combined_sha256(&input_files(&other.join("s.toml")).unwrap()),
+            after
+        );
+        // Without a reference only the scenario counts.
+        std::fs::write(&scenario, "[profile]\nshape = \"joint\"\nheight_m = 0.02\n").unwrap();
+        assert_eq!(input_files(&scenario).unwrap().len(), 1);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -1,0 +1,299 @@
+//! The PNG figures of `roadvib run --plot`. A dense receiver line would give dozens of
+//! figures and legends nobody can read: per-receiver figures and the curves of the
+//! figures with one curve per receiver are limited to [`MAX_PLOTTED_RECEIVERS`] receivers,
+//! evenly spaced in the scenario's order (first and last included); the CSV files hold all.
+
+use crate::plot::{active_range, line_plot, line_plot_with, Axes, Figure, Scale, Series};
+use crate::post::{PostProcessed, COMPONENTS};
+use anyhow::Result;
+use roadvib::prediction::{trrl_estimate_m_s, Prediction};
+use roadvib::response::octave::REFERENCE_VELOCITY_ISO_1683_M_S;
+use roadvib::response::{level_db, ThirdOctaveBand};
+use roadvib::scenario::{ReceiverPoint, SiteScenario, SourceScenario};
+use std::path::{Path, PathBuf};
+
+/// Most receivers drawn: per-receiver figures, and curves in a figure of all receivers.
+pub const MAX_PLOTTED_RECEIVERS: usize = 12;
+
+/// Velocities below this fraction of the peak are left out of a time plot's window.
+const PLOT_WINDOW_FRACTION: f64 = 0.01;
+/// Margin on both sides of the plotted window [s].
+const PLOT_MARGIN_S: f64 = 0.5;
+/// Decades of spectral amplitude shown below the largest (the rest is numerical floor).
+const SPECTRUM_DECADES: f64 = 4.0;
+/// mm per m: the figures show velocities in mm/s, as the report does.
+const MM_PER_M: f64 = 1e3;
+
+/// `count` indices of `0..n` evenly spaced, first and last included (all when `n <= count`).
+pub fn evenly_spaced(n: usize, count: usize) -> Vec<usize> {
+    if n <= count {
+        return (0..n).collect();
+    }
+    if count < 2 {
+        return (0..count).collect();
+    }
+    (0..count)
+        .map(|i| ((i * (n - 1)) as f64 / (count - 1) as f64).round() as usize)
+        .collect()
+}
+
+/// The file of receiver `index`'s time histories, e.g. `velocity_r03_x24m_y0m_d0m.png`
+/// (index in the scenario's order from 0, zero-padded to the width of the largest).
+pub fn receiver_figure_name(index: usize, n_receivers: usize, r: &ReceiverPoint) -> String {
+    let width = n_receivers.saturating_sub(1).to_string().len().max(2);
+    format!(
+        "velocity_r{index:0width$}_x{}m_y{}m_d{}m.png",
+        r.x_m, r.y_m, r.depth_m
+    )
+}
+
+fn label(r: &ReceiverPoint) -> String {
+    if r.y_m == 0.0 && r.depth_m == 0.0 {
+        format!("x = {} m", r.x_m)
+    } else {
+        format!("x = {} m, y = {} m, depth {} m", r.x_m, r.y_m, r.depth_m)
+    }
+}
+
+/// Draws every figure into `dir`; returns the files written and the receivers drawn.
+pub fn write_plots(
+    dir: &Path,
+    source: &SourceScenario,
+    site: &SiteScenario,
+    p: &Prediction,
+    post: &PostProcessed,
+) -> Result<(Vec<PathBuf>, Vec<usize>)> {
+    let mm = |v: f64| v * MM_PER_M;
+    let chosen = evenly_spaced(site.receivers.len(), MAX_PLOTTED_RECEIVERS);
+    let mut files = Vec::new();
+
+    // PPV against distance, every receiver, with the TRRL estimate.
+    let x: Vec<f64> = site.receivers.iter().map(|r| r.x_m).collect();
+    let mut series = vec![
+        Series {
+            label: "PPV z".into(),
+            x: &x,
+            y: p.ppv.iter().map(|q| mm(q.z.ppv_m_s)).collect(),
+        },
+        Series {
+            label: "PPV x".into(),
+            x: &x,
+            y: p.ppv.iter().map(|q| mm(q.x.ppv_m_s)).collect(),
+        },
+        Series {
+            label: "PPV y".into(),
+            x: &x,
+            y: p.ppv.iter().map(|q| mm(q.y.ppv_m_s)).collect(),
+        },
+    ];
+    let trrl: Vec<f64> = site
+        .receivers
+        .iter()
+        .map(|r| trrl_estimate_m_s(source, site.x_source_m, r).map_or(f64::NAN, mm))
+        .collect();
+    if trrl.iter().any(|v| v.is_finite()) {
+        series.push(Series {
+            label: "TRRL eq. (1.1), z".into(),
+            x: &x,
+            y: trrl,
+        });
+    }
+    let path = dir.join("ppv_distance.png");
+    line_plot(
+        &path,
+        &Figure {
+            title: format!(
+                "Peak particle velocity, {} at {} m/s",
+                source.vehicle.name(),
+                source.speed_m_s
+            ),
+            x_label: "distance from the road axis x [m]".into(),
+            y_label: "PPV [mm/s]".into(),
+            y_scale: Scale::Log,
+            series,
+        },
+    )?;
+    files.push(path);
+
+    // Vertical velocity of the chosen receivers in one figure.
+    let times_all = source.grid.times_s();
+    let margin = (PLOT_MARGIN_S / source.grid.dt_s).ceil() as usize;
+    let vz: Vec<&[f64]> = chosen
+        .iter()
+        .map(|&i| p.velocity[i][2].values.as_slice())
+        .collect();
+    let window = active_range(&vz, PLOT_WINDOW_FRACTION, margin);
+    let times = times_all[window.clone()].to_vec();
+    let series = chosen
+        .iter()
+        .map(|&i| Series {
+            label: label(&site.receivers[i]),
+            x: &times,
+            y: p.velocity[i][2].values[window.clone()]
+                .iter()
+                .map(|&u| mm(u))
+                .collect(),
+        })
+        .collect();
+    let path = dir.join("velocity_z.png");
+    line_plot(
+        &path,
+        &Figure {
+            title: "Vertical free-field velocity".into(),
+            x_label: "time t [s]".into(),
+            y_label: "v_z [mm/s]".into(),
+            y_scale: Scale::Linear,
+            series,
+        },
+    )?;
+    files.push(path);
+
+    // Three components per receiver, one figure each.
+    for &i in &chosen {
+        let r = &site.receivers[i];
+        let v: Vec<&[f64]> = p.velocity[i].iter().map(|s| s.values.as_slice()).collect();
+        let window = active_range(&v, PLOT_WINDOW_FRACTION, margin);
+        let times = times_all[window.clone()].to_vec();
+        let series = v
+            .iter()
+            .zip(COMPONENTS)
+            .map(|(values, c)| Series {
+                label: format!("v_{c}"),
+                x: &times,
+                y: values[window.clone()].iter().map(|&u| mm(u)).collect(),
+            })
+            .collect();
+        let path = dir.join(receiver_figure_name(i, site.receivers.len(), r));
+        line_plot(
+            &path,
+            &Figure {
+                title: format!("Free-field velocity, receiver {i}: {}", label(r)),
+                x_label: "time t [s]".into(),
+                y_label: "velocity [mm/s] (x across, y along the road, z up)".into(),
+                y_scale: Scale::Linear,
+                series,
+            },
+        )?;
+        files.push(path);
+    }
+
+    // Amplitude spectra, one figure per component.
+    if let Some(first) = post.receivers.first() {
+        let freqs = &first[0].spectrum.frequencies_hz;
+        for (c, name) in COMPONENTS.iter().enumerate() {
+            let peak = chosen
+                .iter()
+                .flat_map(|&i| post.receivers[i][c].spectrum.amplitude_m_s_per_hz.iter())
+                .fold(0.0_f64, |m, &a| m.max(mm(a)));
+            if !(peak > 0.0) {
+                continue;
+            }
+            let series = chosen
+                .iter()
+                .map(|&i| Series {
+                    label: label(&site.receivers[i]),
+                    x: freqs,
+                    y: post.receivers[i][c]
+                        .spectrum
+                        .amplitude_m_s_per_hz
+                        .iter()
+                        .map(|&a| mm(a))
+                        .collect(),
+                })
+                .collect();
+            let path = dir.join(format!("velocity_spectrum_{name}.png"));
+            line_plot_with(
+                &path,
+                &Figure {
+                    title: format!("Frequency content of the free-field velocity v_{name}"),
+                    x_label: "frequency f [Hz]".into(),
+                    y_label: format!("|v_{name}(f)| [mm/s per Hz]"),
+                    y_scale: Scale::Log,
+                    series,
+                },
+                Axes {
+                    x_scale: Scale::Linear,
+                    y_range: Some((peak * 10f64.powf(-SPECTRUM_DECADES), peak * 1.5)),
+                },
+            )?;
+            files.push(path);
+        }
+    }
+
+    // One-third-octave band levels of the vertical velocity.
+    if let Some((first, last)) = post.band_range {
+        let centres: Vec<f64> = (first..=last)
+            .map(|k| ThirdOctaveBand::new(k).centre_hz)
+            .collect();
+        let series = chosen
+            .iter()
+            .filter_map(|&i| {
+                post.receivers[i][2].bands.as_ref().map(|b| Series {
+                    label: label(&site.receivers[i]),
+                    x: &centres,
+                    y: b.rms_m_s
+                        .iter()
+                        .map(|&v| level_db(v, REFERENCE_VELOCITY_ISO_1683_M_S))
+                        .collect(),
+                })
+            })
+            .collect();
+        let duration_s = source.grid.duration_s();
+        let path = dir.join("third_octave_z.png");
+        line_plot_with(
+            &path,
+            &Figure {
+                title: format!("One-third-octave band levels of v_z (RMS over T = {duration_s} s)"),
+                x_label: "band centre frequency [Hz]".into(),
+                y_label: "L_v [dB re 1e-9 m/s]".into(),
+                y_scale: Scale::Linear,
+                series,
+            },
+            Axes {
+                x_scale: Scale::Log,
+                y_range: None,
+            },
+        )?;
+        files.push(path);
+    }
+    Ok((files, chosen))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn evenly_spaced_picks_first_last_and_distinct_indices() {
+        assert_eq!(evenly_spaced(5, 12), vec![0, 1, 2, 3, 4]);
+        assert_eq!(evenly_spaced(12, 12), (0..12).collect::<Vec<_>>());
+        for n in 13..200 {
+            let picked = evenly_spaced(n, 12);
+            assert_eq!(picked.len(), 12, "n = {n}");
+            assert_eq!((picked[0], picked[11]), (0, n - 1));
+            // Strictly increasing, and gaps differ by at most one (even spacing).
+            let gaps: Vec<usize> = picked.windows(2).map(|w| w[1] - w[0]).collect();
+            assert!(gaps.iter().all(|&g| g >= 1), "n = {n}: {picked:?}");
+            let (lo, hi) = (gaps.iter().min().unwrap(), gaps.iter().max().unwrap());
+            assert!(hi - lo <= 1, "n = {n}: {gaps:?}");
+        }
+        assert_eq!(evenly_spaced(0, 12), Vec::<usize>::new());
+    }
+
+    #[test]
+    fn receiver_figure_names_sort_in_scenario_order() {
+        let r = ReceiverPoint {
+            x_m: 24.0,
+            y_m: 0.0,
+            depth_m: 0.0,
+        };
+        assert_eq!(
+            receiver_figure_name(3, 5, &r),
+            "velocity_r03_x24m_y0m_d0m.png"
+        );
+        assert_eq!(
+            receiver_figure_name(7, 150, &r),
+            "velocity_r007_x24m_y0m_d0m.png"
+        );
+    }
+}

@@ -110,12 +110,14 @@ mod tests {
             "[profile]\nshape = \"measured\"\nfile = \"p.csv\"\n",
         )
         .unwrap();
-        std::fs::write(sub.join("p.csv"), "y_m,u_m\n0,0\n1,0.01\n2,0\n").unwrap();
+        let csv = "y_m,u_m\n0,0\n1,0.01\n2,0\n";
+        std::fs::write(sub.join("p.csv"), csv).unwrap();
         let files = input_files(&scenario).unwrap();
         assert_eq!(files.len(), 2);
         assert_eq!(files[1].role, "profile.file");
         assert_eq!(files[1].path, sub.join("p.csv"));
-        assert_eq!(files[1].size_bytes, 24);
+        assert_eq!(files[1].size_bytes, csv.len());
+        assert_eq!(files[1].sha256, sha256_hex(csv.as_bytes()));
         let before = combined_sha256(&files);
         std::fs::write(sub.join("p.csv"), "y_m,u_m\n0,0\n1,0.02\n2,0\n").unwrap();
         let after = combined_sha256(&input_files(&scenario).unwrap());

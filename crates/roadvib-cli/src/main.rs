@@ -42,7 +42,8 @@ enum Command {
     /// "v_eff_max_time_s" (running RMS, τ = 0.125 s exponential), "kb_f_max_m_s" (DIN 4150-2
     /// KB_F,max), "energy_m2_s" (Σ v² dt of each record)}, …], "inputs" (SHA-256 of the scenario's bytes and of a measured profile's
     /// CSV, and their combination), "roadvib_version", "command_line", "site_from_cache",
-    /// "timings_s" (scenario, site, synthesis, post_processing, outputs, plots, total),
+    /// "timings_s" (scenario, site, synthesis = axle loads + moving-load synthesis + PPV,
+    /// post_processing, outputs, plots, total),
     /// "third_octave" (band range), "outputs", "warnings", …}; written last.
     ///
     /// velocity_time.csv: t_s, then the particle velocity v_x, v_y, v_z [m/s] per receiver.

@@ -104,7 +104,7 @@ fn tick_label(v: f64) -> String {
 /// A tick label of a log axis: only at 1, 2 and 5 times a power of ten (the other ticks of a
 /// decade crowd each other), without decimals a value does not have.
 fn log_tick_label(v: f64) -> String {
-    if !(v > 0.0) {
+    if !(v.is_finite() && v > 0.0) {
         return String::new();
     }
     let decade = 10f64.powf(v.log10().floor());

@@ -185,7 +185,7 @@ pub fn write_plots(
                 .iter()
                 .flat_map(|&i| post.receivers[i][c].spectrum.amplitude_m_s_per_hz.iter())
                 .fold(0.0_f64, |m, &a| m.max(mm(a)));
-            if !(peak > 0.0) {
+            if !(peak.is_finite() && peak > 0.0) {
                 continue;
             }
             let series = chosen

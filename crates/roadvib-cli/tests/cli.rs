@@ -394,3 +394,460 @@ fn misspelt_table_is_an_error_with_a_suggestion() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A CSV table of roadvib: its `#` comment lines, column names and cells (as printed).
+struct Table {
+    comments: Vec<String>,
+    columns: Vec<String>,
+    cells: Vec<Vec<String>>,
+}
+
+impl Table {
+    fn read(path: &Path) -> Table {
+        let text = std::fs::read_to_string(path).unwrap();
+        let comments = text
+            .lines()
+            .take_while(|l| l.starts_with('#'))
+            .map(str::to_string)
+            .collect();
+        let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+        let columns = lines
+            .next()
+            .unwrap()
+            .split(',')
+            .map(str::to_string)
+            .collect();
+        let cells = lines
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect();
+        Table {
+            comments,
+            columns,
+            cells,
+        }
+    }
+
+    fn column(&self, name: &str) -> Vec<f64> {
+        let j = self
+            .columns
+            .iter()
+            .position(|c| c == name)
+            .unwrap_or_else(|| panic!("no column {name}"));
+        self.cells.iter().map(|r| r[j].parse().unwrap()).collect()
+    }
+
+    fn cell(&self, row: usize, name: &str) -> &str {
+        let j = self.columns.iter().position(|c| c == name).unwrap();
+        &self.cells[row][j]
+    }
+}
+
+/// The §3.5.2 case on a short record (N = 512, dt = 0.02 s: df = 0.0977 Hz, f_max = 25 Hz,
+/// T = 10.24 s), as in `run_summary_contract`.
+fn short_plateau_scenario() -> String {
+    std::fs::read_to_string(examples_dir().join("plateau_volvo_fe7.toml"))
+        .unwrap()
+        .replace("n_samples = 2048", "n_samples = 512")
+        .replace("dt_s = 0.01 ", "dt_s = 0.02 ")
+}
+
+fn summary(out: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+}
+
+/// The one-sided bin `m` of `n_f` spans `[f_m − df/2, f_m + df/2] ∩ [0, f_max]`
+/// (response::spectra): DC and Nyquist bins are half wide.
+fn bin_edges(m: usize, n_f: usize, df: f64) -> (f64, f64) {
+    let f = m as f64 * df;
+    let f_max = (n_f - 1) as f64 * df;
+    ((f - df / 2.0).max(0.0), (f + df / 2.0).min(f_max))
+}
+
+/// `roadvib run --plot` on the short §3.5.2 case: every output exists and parses, and the
+/// tables agree with each other and with the library by independent routes:
+/// - Parseval: Σ v² dt of velocity_time.csv = ∫ 2|v(f)|² df of velocity_spectrum.csv, and
+///   = energy_m2_s of summary.json. The tables print 10 significant digits (relative
+///   rounding 5e-10 per value, sums of positive terms): tolerance 1e-8.
+/// - The band energies of third_octave.csv sum to the spectrum's energy between the outer
+///   band edges (edge bins shared in proportion), 1e-8 as above; and they lie between the
+///   energy of the bins wholly inside and of the bins touching that range (no sharing rule
+///   needed for this bracket).
+/// - Each band's RMS is sqrt(E/T) and its level 20 log10(RMS / 1e-9 m/s), to printing.
+/// - The spectrum's peak and the running RMS are the library's values exactly as printed
+///   (a prediction made here through the library, same inputs, same arithmetic).
+/// - v_eff,max ≤ PPV (v_eff² is a weighted mean of v² with weights of total ≤ 1) and
+///   v_eff,max² ≤ E/τ (the weight exp(−(t − s)/τ) ≤ 1): exact bounds.
+#[test]
+fn run_outputs_parse_and_agree() {
+    use roadvib::fourier::forward_real;
+    use roadvib::response::{amplitude_spectrum, running_rms, TAU_FAST_S};
+    let dir = scratch("run-outputs");
+    let file = write(&dir, "run.toml", &short_plateau_scenario());
+    let out = dir.join("out");
+    let o = roadvib(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--cache-dir",
+        dir.join("cache").to_str().unwrap(),
+        "--plot",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // stderr is a pipe here: no progress bar is drawn.
+    let e = stderr(&o);
+    assert!(
+        !e.contains("site transfer functions") && !e.contains('\r'),
+        "{e}"
+    );
+    let s = summary(&out);
+    let listed: Vec<&str> = s["outputs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    for f in [
+        "velocity_time.csv",
+        "velocity_spectrum.csv",
+        "third_octave.csv",
+        "ppv_distance.png",
+        "velocity_z.png",
+        "velocity_r00_x8m_y0m_d0m.png",
+        "velocity_r04_x40m_y0m_d0m.png",
+        "velocity_spectrum_x.png",
+        "velocity_spectrum_y.png",
+        "velocity_spectrum_z.png",
+        "third_octave_z.png",
+    ] {
+        assert!(listed.contains(&f), "{f} not in {listed:?}");
+    }
+    for f in &listed {
+        let bytes = std::fs::read(out.join(f)).unwrap();
+        if f.ends_with(".png") {
+            assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{f}");
+        }
+        assert!(bytes.len() > 1000, "{f}");
+    }
+    // Five receivers: five figures of their own.
+    let own = std::fs::read_dir(&out)
+        .unwrap()
+        .filter(|e| {
+            let name = e.as_ref().unwrap().file_name();
+            let name = name.to_string_lossy();
+            name.starts_with("velocity_r") && name.ends_with(".png")
+        })
+        .count();
+    assert_eq!(own, 5);
+
+    let time = Table::read(&out.join("velocity_time.csv"));
+    let spec = Table::read(&out.join("velocity_spectrum.csv"));
+    let bands = Table::read(&out.join("third_octave.csv"));
+    let (n, dt) = (512, 0.02);
+    let df = 1.0 / (n as f64 * dt);
+    let n_f = n / 2 + 1;
+    assert_eq!(time.cells.len(), n);
+    assert_eq!(spec.cells.len(), n_f);
+    assert_eq!(spec.columns.len(), 1 + 5 * 3);
+    assert!(spec.comments.iter().any(|c| c.contains("[m/s per Hz = m]")));
+    let f = spec.column("f_hz");
+    for (m, fm) in f.iter().enumerate() {
+        assert!((fm - m as f64 * df).abs() < 1e-9 * df.max(*fm), "{fm}");
+    }
+    let band_index = bands.column("band_index");
+    let (lower, upper) = (bands.column("lower_hz"), bands.column("upper_hz"));
+    // df = 0.098 Hz: the 1 Hz band (0.23 Hz wide) is two bins wide; f_max = 25 Hz cuts the
+    // 25 Hz band (22.4–28.2 Hz), so the table runs 1 … 20 Hz: k = −30 … −17.
+    assert_eq!(band_index.first(), Some(&-30.0));
+    assert_eq!(band_index.last(), Some(&-17.0));
+    for (i, k) in band_index.iter().enumerate() {
+        let centre = 1000.0 * 10f64.powf(k / 10.0);
+        assert!((bands.column("centre_hz")[i] / centre - 1.0).abs() < 1e-9);
+        assert!(((lower[i] * upper[i]).sqrt() / centre - 1.0).abs() < 1e-9);
+    }
+    let (f_lo, f_hi) = (lower[0], *upper.last().unwrap());
+    let reference_m_s = 1e-9;
+    let duration_s = n as f64 * dt;
+    let receivers = s["receivers"].as_array().unwrap();
+    for rec in receivers {
+        let tag = format!("x{}_y0_d0", rec["x_m"].as_f64().unwrap());
+        for c in ["x", "y", "z"] {
+            let v = time.column(&format!("v{c}_{tag}_m_s"));
+            let a = spec.column(&format!("v{c}_{tag}_m_s_per_hz"));
+            let e_time: f64 = v.iter().map(|x| x * x).sum::<f64>() * dt;
+            let density = |m: usize| 2.0 * a[m] * a[m];
+            let e_freq: f64 = (0..n_f)
+                .map(|m| {
+                    let (lo, hi) = bin_edges(m, n_f, df);
+                    density(m) * (hi - lo)
+                })
+                .sum();
+            assert!((e_freq / e_time - 1.0).abs() < 1e-8, "{c} {tag}");
+            let e_summary = rec["energy_m2_s"][c].as_f64().unwrap();
+            assert!((e_summary / e_time - 1.0).abs() < 1e-8, "{c} {tag}");
+            // Bands against the spectrum's energy between the outer band edges.
+            let band_energy = bands.column(&format!("v{c}_{tag}_energy_m2_s"));
+            let e_bands: f64 = band_energy.iter().sum();
+            let (mut inside, mut touching, mut shared) = (0.0, 0.0, 0.0);
+            for m in 0..n_f {
+                let (lo, hi) = bin_edges(m, n_f, df);
+                let e_bin = density(m) * (hi - lo);
+                if lo >= f_lo && hi <= f_hi {
+                    inside += e_bin;
+                }
+                if hi > f_lo && lo < f_hi {
+                    touching += e_bin;
+                }
+                shared += density(m) * (hi.min(f_hi) - lo.max(f_lo)).max(0.0);
+            }
+            assert!((e_bands / shared - 1.0).abs() < 1e-8, "{c} {tag}");
+            assert!(
+                inside * (1.0 - 1e-8) <= e_bands && e_bands <= touching * (1.0 + 1e-8),
+                "{c} {tag}: {inside} <= {e_bands} <= {touching}"
+            );
+            let rms = bands.column(&format!("v{c}_{tag}_rms_m_s"));
+            let level = bands.column(&format!("v{c}_{tag}_level_db"));
+            for i in 0..rms.len() {
+                let expected_rms = (band_energy[i] / duration_s).sqrt();
+                assert!((rms[i] / expected_rms - 1.0).abs() < 1e-8);
+                assert!((level[i] - 20.0 * (rms[i] / reference_m_s).log10()).abs() < 1e-7);
+            }
+            // Criteria bounds.
+            let v_eff = rec["v_eff_max_m_s"][c].as_f64().unwrap();
+            let ppv = rec["ppv_m_s"][c].as_f64().unwrap();
+            assert!(
+                v_eff > 0.0 && v_eff <= ppv,
+                "{c} {tag}: {v_eff} vs PPV {ppv}"
+            );
+            assert!(v_eff * v_eff <= e_time / TAU_FAST_S, "{c} {tag}");
+        }
+    }
+    assert_eq!(s["running_rms"]["tau_s"].as_f64(), Some(TAU_FAST_S));
+
+    // The library's values, computed here from the same scenario.
+    let source = roadvib::scenario::load_source_scenario(&file).unwrap();
+    let site = roadvib::scenario::load_site_scenario(&file).unwrap();
+    let grid =
+        roadvib::transfer::TransferGridParams::for_moving_load(source.grid.df_hz(), 14.0).unwrap();
+    let tf = roadvib::prediction::site_transfer_functions(&site, &grid).unwrap();
+    let p = roadvib::prediction::predict(
+        &source,
+        &site,
+        &tf,
+        &roadvib::moving_load::SynthesisParams::default(),
+    )
+    .unwrap();
+    for (r, tag) in [(0, "x8_y0_d0"), (4, "x40_y0_d0")] {
+        for (i, c) in ["x", "y", "z"].iter().enumerate() {
+            let amplitude = amplitude_spectrum(&forward_real(&p.velocity[r][i]).unwrap()).unwrap();
+            let (m_peak, peak) = amplitude.amplitude_m_s_per_hz.iter().enumerate().fold(
+                (0, 0.0),
+                |(mi, mv), (m, &v)| if v > mv { (m, v) } else { (mi, mv) },
+            );
+            let column = format!("v{c}_{tag}_m_s_per_hz");
+            let printed = spec.column(&column);
+            let (m_csv, _) =
+                printed.iter().enumerate().fold(
+                    (0, 0.0),
+                    |(mi, mv), (m, &v)| if v > mv { (m, v) } else { (mi, mv) },
+                );
+            assert_eq!(m_csv, m_peak, "{column}");
+            assert_eq!(spec.cell(m_csv, &column), format!("{peak:.9e}"), "{column}");
+            let rms = running_rms(&p.velocity[r][i], TAU_FAST_S).unwrap();
+            assert_eq!(
+                receivers[r]["v_eff_max_m_s"][*c].as_f64(),
+                Some(rms.max_m_s),
+                "{c} {tag}"
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The §3.5.2 site on a very short record (N = 64, dt = 0.04 s) with `receivers`: runs in a
+/// fraction of a second (the grid is too short for the physics, which these tests do not
+/// look at; the run warns about it).
+fn tiny_scenario(receivers: &str) -> String {
+    std::fs::read_to_string(examples_dir().join("plateau_volvo_fe7.toml"))
+        .unwrap()
+        .replace("n_samples = 2048", "n_samples = 64")
+        .replace("dt_s = 0.01 ", "dt_s = 0.04 ")
+        .replace(
+            "line = { x_from_m = 8.0, x_to_m = 40.0, x_step_m = 8.0, y_m = 0.0 }",
+            receivers,
+        )
+}
+
+fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// summary.json's inputs digest is the SHA-256 of the bytes: the scenario's own digest is
+/// sha256 of the file (computed here independently), the combined one follows its stated
+/// rule; rerunning, or the same bytes under another name, gives the same digests; one
+/// changed byte (in a comment, so the results stay the same) or one changed byte of a
+/// referenced measured profile changes them.
+#[test]
+fn run_inputs_hash_tracks_the_bytes() {
+    let dir = scratch("run-hash");
+    let cache = dir.join("cache");
+    let run = |file: &Path, out: &str| {
+        let out = dir.join(out);
+        let o = roadvib(&[
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--cache-dir",
+            cache.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(o.stdout.is_empty(), "--quiet prints nothing on stdout");
+        summary(&out)
+    };
+    let text = format!("# hash test\n{}", tiny_scenario("points = [{ x_m = 8.0 }]"));
+    let a = write(&dir, "a.toml", &text);
+    let first = run(&a, "o1");
+    let digest = |s: &serde_json::Value| s["inputs"]["sha256"].as_str().unwrap().to_string();
+    let own = first["inputs"]["files"][0]["sha256"].as_str().unwrap();
+    assert_eq!(own, sha256_hex(text.as_bytes()));
+    assert_eq!(first["inputs"]["files"][0]["role"], "scenario");
+    assert_eq!(
+        first["inputs"]["files"][0]["size_bytes"].as_u64(),
+        Some(text.len() as u64)
+    );
+    assert_eq!(
+        digest(&first),
+        sha256_hex(format!("{own}  scenario\n").as_bytes())
+    );
+    assert_eq!(first["site_from_cache"], false);
+    assert_eq!(first["roadvib_version"], env!("CARGO_PKG_VERSION"));
+    let command: Vec<&str> = first["command_line"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert_eq!(&command[1..3], ["run", a.to_str().unwrap()]);
+    for stage in [
+        "scenario",
+        "site",
+        "synthesis",
+        "post_processing",
+        "outputs",
+        "plots",
+        "total",
+    ] {
+        assert!(
+            first["timings_s"][stage].as_f64().unwrap() >= 0.0,
+            "{stage}"
+        );
+    }
+
+    let again = run(&a, "o2");
+    assert_eq!(digest(&again), digest(&first));
+    assert_eq!(again["site_from_cache"], true);
+    let b = write(&dir, "b-copy.toml", &text);
+    assert_eq!(digest(&run(&b, "o3")), digest(&first));
+    // One byte of the comment: other digest, same results.
+    let changed = write(
+        &dir,
+        "c.toml",
+        &text.replacen("# hash test", "# hash tesT", 1),
+    );
+    let third = run(&changed, "o4");
+    assert_ne!(digest(&third), digest(&first));
+    assert_eq!(third["receivers"], first["receivers"]);
+
+    // A measured profile: its CSV is hashed too.
+    let profile = "y_m,u_m\n-1.0,0.0\n-0.5,0.01\n0.0,0.02\n0.5,0.01\n1.0,0.0\n";
+    write(&dir, "bump.csv", profile);
+    let measured_text = text.replace(
+        "shape = \"sine-plateau\"\nheight_m = 0.12\nplateau_length_m = 10.0\nramp_length_m = 1.2\n",
+        "shape = \"measured\"\nfile = \"bump.csv\"\n",
+    );
+    assert!(measured_text.contains("measured"));
+    let m = write(&dir, "m.toml", &measured_text);
+    let before = run(&m, "o5");
+    let files = before["inputs"]["files"].as_array().unwrap();
+    assert_eq!(files.len(), 2);
+    assert_eq!(files[1]["role"], "profile.file");
+    assert_eq!(
+        files[1]["sha256"].as_str().unwrap(),
+        sha256_hex(profile.as_bytes())
+    );
+    write(&dir, "bump.csv", &profile.replace("0.02", "0.03"));
+    let after = run(&m, "o6");
+    assert_eq!(
+        after["inputs"]["files"][0]["sha256"],
+        before["inputs"]["files"][0]["sha256"]
+    );
+    assert_ne!(digest(&after), digest(&before));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A dense line of 20 receivers: 12 figures of their own, evenly spaced from the first to
+/// the last (indices 0, 2, 3, 5, …, 19 = round(i · 19/11)), a note on stderr saying so
+/// (none with --quiet), and every receiver in the tables.
+#[test]
+fn run_dense_line_caps_the_figures() {
+    let dir = scratch("run-dense");
+    let file = write(
+        &dir,
+        "dense.toml",
+        &tiny_scenario("line = { x_from_m = 8.0, x_to_m = 27.0, x_step_m = 1.0 }"),
+    );
+    for quiet in [false, true] {
+        let out = dir.join(format!("out-{quiet}"));
+        let mut args = vec![
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--no-cache",
+            "--plot",
+        ];
+        if quiet {
+            args.push("--quiet");
+        }
+        let o = roadvib(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let e = stderr(&o);
+        assert_eq!(e.contains("note: 20 receivers"), !quiet, "{e}");
+        assert!(
+            e.contains("warning:"),
+            "warnings are printed even with --quiet"
+        );
+        let mut own: Vec<String> = std::fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with("velocity_r") && n.ends_with(".png"))
+            .collect();
+        own.sort();
+        let expected: Vec<usize> = (0..12)
+            .map(|i| (i as f64 * 19.0 / 11.0).round() as usize)
+            .collect();
+        let names: Vec<String> = expected
+            .iter()
+            .map(|&i| format!("velocity_r{i:02}_x{}m_y0m_d0m.png", 8 + i))
+            .collect();
+        assert_eq!(own, names);
+        let s = summary(&out);
+        let plotted: Vec<usize> = s["plotted_receivers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap() as usize)
+            .collect();
+        assert_eq!(plotted, expected);
+        assert_eq!(s["receivers"].as_array().unwrap().len(), 20);
+        let spec = Table::read(&out.join("velocity_spectrum.csv"));
+        assert_eq!(spec.columns.len(), 1 + 20 * 3);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

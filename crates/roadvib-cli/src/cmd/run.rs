@@ -43,8 +43,8 @@ pub struct RunArgs {
     /// velocity_spectrum_{x,y,z}.png (|v(f)| of all receivers, per component) and
     /// third_octave_z.png (band levels of v_z). With more than 12 receivers only 12, evenly
     /// spaced from the first to the last, get a figure of their own and a curve in the
-    /// figures of all receivers (a note on stderr names them); the CSV files hold every
-    /// receiver.
+    /// figures of all receivers (a note on stderr says so, summary.json lists them as
+    /// plotted_receivers); the CSV files hold every receiver.
     #[arg(long)]
     plot: bool,
     /// Folder of the site cache (default: $ROADVIB_CACHE_DIR, else $XDG_CACHE_HOME/roadvib,

@@ -1,7 +1,14 @@
 //! The site cache: transfer functions depend on the site only (soil, road, receivers, load
 //! position, time grid, `k_y` step and numerical parameters), so `roadvib run` stores them on
-//! disk under a hash of exactly those inputs and reuses them when only the vehicle or the
-//! profile changes.
+//! disk under a hash of exactly those inputs and reuses them when only the vehicle, the
+//! profile or the speed changes.
+//!
+//! The `k_y` step is kept out of the key: the synthesis runs on the table's own nodes at any
+//! speed, and an entry serves every run whose step is a whole multiple of its own
+//! ([`TransferFunctions::with_ky_step`]: the nodes a cold run would compute). With the
+//! default step `2π df / v` a site computed at one speed thus serves that speed and `v/2`,
+//! `v/3`, …; a scenario that fixes `[computation] image_distance_m` has one step for every
+//! speed. Entries of one site are `site-<hash of the key>-<bits of the step>.bin`.
 //!
 //! An entry never serves stale results: the full description of the site inputs (`key`, the
 //! `Debug` text of every input, which prints `f64` exactly) is stored in the entry and compared
@@ -45,9 +52,18 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
-/// The file of the entry for `key`.
-pub fn entry_path(dir: &Path, key: &str) -> PathBuf {
-    dir.join(format!("site-{:016x}.bin", fnv1a(key.as_bytes())))
+/// The file of the entry for `key` (the site without its `k_y` step) with step `ky_step_rad_m`.
+pub fn entry_path(dir: &Path, key: &str, ky_step_rad_m: f64) -> PathBuf {
+    dir.join(format!(
+        "{}{:016x}.bin",
+        entry_prefix(key),
+        ky_step_rad_m.to_bits()
+    ))
+}
+
+/// The start of the file names of every entry of the site `key`.
+fn entry_prefix(key: &str) -> String {
+    format!("site-{:016x}-", fnv1a(key.as_bytes()))
 }
 
 struct Writer(Vec<u8>);
@@ -143,16 +159,45 @@ pub fn store(dir: &Path, key: &str, tf: &TransferFunctions) -> Result<()> {
     );
     let sum = fnv1a(&w.0);
     w.u64(sum);
-    let path = entry_path(dir, key);
+    let path = entry_path(dir, key, tf.ky_step_rad_m);
     crate::output::write_atomic(&path, |out| {
         out.write_all(&w.0)?;
         Ok(())
     })
 }
 
-/// The entry for `key`, or `None` when absent, for another key, truncated or corrupt.
+/// The transfer functions of the site `key` on the grid `params`, from an entry of the same
+/// site whose `k_y` step divides `params.ky_step_rad_m` (its own step first), or `None` when
+/// there is none; entries for another key, truncated or corrupt are never used.
 pub fn load(dir: &Path, key: &str, params: &TransferGridParams) -> Option<TransferFunctions> {
-    let bytes = std::fs::read(entry_path(dir, key)).ok()?;
+    let exact = entry_path(dir, key, params.ky_step_rad_m);
+    let prefix = entry_prefix(key);
+    let mut others: Vec<PathBuf> = std::fs::read_dir(dir)
+        .ok()?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p != &exact
+                && p.file_name()
+                    .and_then(|n| n.to_str())
+                    .is_some_and(|n| n.starts_with(&prefix) && n.ends_with(".bin"))
+        })
+        .collect();
+    others.sort();
+    std::iter::once(exact)
+        .chain(others)
+        .filter_map(|path| read_entry(&path, key, params))
+        .find_map(|tf| {
+            if tf.ky_step_rad_m == params.ky_step_rad_m {
+                Some(tf)
+            } else {
+                tf.with_ky_step(params.ky_step_rad_m)
+            }
+        })
+}
+
+/// The entry at `path` if it is intact and for `key`, with `params` but its own `k_y` step.
+fn read_entry(path: &Path, key: &str, params: &TransferGridParams) -> Option<TransferFunctions> {
+    let bytes = std::fs::read(path).ok()?;
     let (body, sum) = bytes.split_at(bytes.len().checked_sub(8)?);
     if fnv1a(body) != u64::from_le_bytes(sum.try_into().ok()?) {
         return None;
@@ -198,6 +243,10 @@ pub fn load(dir: &Path, key: &str, params: &TransferGridParams) -> Option<Transf
         && offsets.last() == Some(&values.len())
         && soil_impedance.len() == n_ky.iter().sum::<usize>()
         && values.len() == soil_impedance.len() * receivers.len();
+    let params = TransferGridParams {
+        ky_step_rad_m: scalars.get(1).copied()?,
+        ..*params
+    };
     consistent.then(|| TransferFunctions {
         receivers,
         omega,
@@ -208,7 +257,7 @@ pub fn load(dir: &Path, key: &str, params: &TransferGridParams) -> Option<Transf
         values,
         soil_impedance,
         info: TransferInfo {
-            params: *params,
+            params,
             ky_max_rad_m,
             n_fft,
             dx_m: scalars[2],
@@ -251,8 +300,11 @@ mod tests {
                 .collect(),
             soil_impedance: vec![[c(1e8, 2e7), c(3e7, 4e6)]; 3],
             info: TransferInfo {
-                params: TransferGridParams::default(),
-                ky_max_rad_m: vec![0.04, 0.02],
+                params: TransferGridParams {
+                    ky_step_rad_m: 0.0219,
+                    ..TransferGridParams::default()
+                },
+                ky_max_rad_m: vec![0.0219, 0.0],
                 n_fft: vec![800, 400],
                 dx_m: 0.0625,
                 kk_s_at_ky0: vec![
@@ -275,12 +327,15 @@ mod tests {
     fn round_trip_and_corruption_are_detected() {
         let dir = std::env::temp_dir().join(format!("roadvib-cache-test-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
-        let params = TransferGridParams::default();
         let t = table();
+        let params = TransferGridParams {
+            ky_step_rad_m: t.ky_step_rad_m,
+            ..TransferGridParams::default()
+        };
         store(&dir, "site A", &t).unwrap();
         assert_eq!(load(&dir, "site A", &params), Some(t.clone()));
         assert_eq!(load(&dir, "site B", &params), None);
-        let path = entry_path(&dir, "site A");
+        let path = entry_path(&dir, "site A", t.ky_step_rad_m);
         let mut bytes = std::fs::read(&path).unwrap();
         bytes[100] ^= 0x01;
         std::fs::write(&path, &bytes).unwrap();
@@ -289,6 +344,68 @@ mod tests {
         let bytes = std::fs::read(&path).unwrap();
         std::fs::write(&path, &bytes[..bytes.len() - 20]).unwrap();
         assert_eq!(load(&dir, "site A", &params), None, "truncated");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// An entry serves a run whose step is a whole multiple of its own, with every M-th
+    /// node, and no other step; the entry with the run's own step is preferred.
+    #[test]
+    fn an_entry_serves_whole_multiples_of_its_step() {
+        let dir = std::env::temp_dir().join(format!("roadvib-cache-mult-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let c = |a: f64| Complex64::new(a, -a);
+        // Two frequencies, one receiver, step 0.01 rad/m, k_y,max 0.05 and 0.03 rad/m: 8 and
+        // 6 nodes (with the 2 guard nodes of a direct computation).
+        let n_ky = vec![8, 6];
+        let values: Vec<[Complex64; 3]> = (0..14).map(|i| [c(i as f64), c(0.0), c(1.0)]).collect();
+        let t = TransferFunctions {
+            receivers: vec![Receiver {
+                x_m: 8.0,
+                depth_m: 0.0,
+            }],
+            omega: vec![0.3, 0.6],
+            x_source_m: 0.75,
+            ky_step_rad_m: 0.01,
+            n_ky,
+            offsets: vec![0, 8, 14],
+            values,
+            soil_impedance: (0..14).map(|i| [c(i as f64), c(2.0)]).collect(),
+            info: TransferInfo {
+                params: TransferGridParams {
+                    ky_step_rad_m: 0.01,
+                    ..TransferGridParams::default()
+                },
+                ky_max_rad_m: vec![0.05, 0.03],
+                n_fft: vec![8, 8],
+                dx_m: 0.0625,
+                kk_s_at_ky0: vec![nalgebra::Matrix2::zeros(); 2],
+                warnings: vec![],
+            },
+        };
+        store(&dir, "site", &t).unwrap();
+        let with_step = |s: f64| TransferGridParams {
+            ky_step_rad_m: s,
+            ..TransferGridParams::default()
+        };
+        let coarse = load(&dir, "site", &with_step(0.02)).expect("a multiple is served");
+        assert_eq!(coarse.ky_step_rad_m, 0.02);
+        assert_eq!(coarse.info.params.ky_step_rad_m, 0.02);
+        // Nodes 0, 2, 4, 6 (k_y ≤ 0.06 ≥ 0.05) and 0, 2, 4 (≤ 0.04 ≥ 0.03), of the 8 and 6.
+        assert_eq!(coarse.n_ky, vec![4, 3]);
+        let re: Vec<f64> = coarse.values.iter().map(|h| h[0].re).collect();
+        assert_eq!(re, vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0]);
+        assert_eq!(coarse.soil_impedance(1, 2)[0].re, 12.0);
+        assert!(
+            load(&dir, "site", &with_step(0.015)).is_none(),
+            "not a multiple"
+        );
+        assert!(load(&dir, "site", &with_step(0.005)).is_none(), "finer");
+        // A run at the coarse step stores its own entry, preferred from then on.
+        let mut own = coarse.clone();
+        own.values[1][0] = c(-1.0);
+        store(&dir, "site", &own).unwrap();
+        assert_eq!(load(&dir, "site", &with_step(0.02)), Some(own));
+        assert_eq!(load(&dir, "site", &with_step(0.01)), Some(t));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -844,3 +844,72 @@ fn run_dense_line_caps_the_figures() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The site cache serves another speed when its `k_y` step divides the run's: at 7 m/s the
+/// default step 2π df/v is twice that of 14 m/s, so the 14 m/s entry serves it with every
+/// other node; the PPVs then match a run without the cache up to the guard nodes beyond
+/// k_y,max a direct computation adds (h̃ there is below the evanescent criterion e^−14 ≈ 8e-7
+/// of its value at the branch point: tolerance 1e-5). 10 m/s is no multiple: a miss. With
+/// `image_distance_m` fixed, every speed is served.
+#[test]
+fn site_cache_serves_other_speeds() {
+    let dir = scratch("cache-speeds");
+    let cache = dir.join("cache");
+    let base = short_plateau_scenario();
+    let at_speed = |v: &str, extra: &str| {
+        base.replace("speed_m_s = 14.0", &format!("speed_m_s = {v}"))
+            .replace("[computation]", &format!("[computation]\n{extra}"))
+    };
+    let run = |name: &str, text: &str, cached: bool| -> serde_json::Value {
+        let file = write(&dir, &format!("{name}.toml"), text);
+        let out = dir.join(name);
+        let mut args = vec![
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        if cached {
+            args.extend(["--cache-dir", cache.to_str().unwrap()]);
+        } else {
+            args.push("--no-cache");
+        }
+        args.push("--quiet");
+        let o = roadvib(&args);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        summary(&out)
+    };
+    let ppv_z = |s: &serde_json::Value| -> Vec<f64> {
+        s["receivers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r["ppv_m_s"]["z"].as_f64().unwrap())
+            .collect()
+    };
+    let first = run("v14", &at_speed("14.0", ""), true);
+    assert_eq!(first["site_from_cache"], false);
+    let half = run("v7", &at_speed("7.0", ""), true);
+    assert_eq!(
+        half["site_from_cache"], true,
+        "7 m/s: step 2 × that of 14 m/s"
+    );
+    let cold = run("v7-cold", &at_speed("7.0", ""), false);
+    for (a, b) in ppv_z(&half).iter().zip(ppv_z(&cold)) {
+        println!(
+            "7 m/s: PPV_z cached {a:.6e}, cold {b:.6e}: {:.1e}",
+            (a - b).abs() / b
+        );
+        assert!((a - b).abs() <= 1e-5 * b, "cached {a} vs cold {b}");
+    }
+    let other = run("v10", &at_speed("10.0", ""), true);
+    assert_eq!(other["site_from_cache"], false, "10 m/s: no multiple");
+
+    let fixed = "image_distance_m = 300.0";
+    let f14 = run("f14", &at_speed("14.0", fixed), true);
+    assert_eq!(f14["site_from_cache"], false);
+    let f11 = run("f11", &at_speed("11.0", fixed), true);
+    assert_eq!(f11["site_from_cache"], true, "one step for every speed");
+    let f11_cold = run("f11-cold", &at_speed("11.0", fixed), false);
+    assert_eq!(ppv_z(&f11), ppv_z(&f11_cold), "the same table, bit for bit");
+}

@@ -231,9 +231,13 @@ fn site_transfer_cached(
     grid: &TransferGridParams,
     compute: impl FnOnce() -> Result<TransferFunctions, TransferError>,
 ) -> Result<(TransferFunctions, bool)> {
-    let grid = *grid;
     let receivers = site.transfer_receivers();
-    // The cache key: every input the transfer functions depend on, printed exactly.
+    // The cache key: every input the transfer functions depend on, printed exactly, but the
+    // k_y step (an entry serves every whole multiple of its step: crate::cache).
+    let key_grid = TransferGridParams {
+        ky_step_rad_m: 0.0,
+        ..*grid
+    };
     let key = format!(
         "roadvib {}\nsoil {:?}\nroad {:?}\nreceivers {:?}\nx_source_m {:?}\nn {} dt_s {:?}\ngrid {:?}",
         env!("CARGO_PKG_VERSION"),
@@ -243,12 +247,12 @@ fn site_transfer_cached(
         site.x_source_m,
         site.grid.n,
         site.grid.dt_s,
-        grid
+        key_grid
     );
     let cache = (!args.no_cache).then(|| crate::cache::cache_dir(args.cache_dir.as_deref()));
     let cached = cache
         .as_deref()
-        .and_then(|dir| crate::cache::load(dir, &key, &grid));
+        .and_then(|dir| crate::cache::load(dir, &key, grid));
     let from_cache = cached.is_some();
     let tf = match cached {
         Some(tf) => tf,

@@ -153,12 +153,13 @@ impl TransferFunctions {
         self.soil_impedance[self.offsets[w] / self.n_receivers() + j]
     }
 
-    /// The table on the coarser step `ky_step_rad_m = M dk_y` (`M` a whole number), as
-    /// [`crate::transfer::site_transfer`] would compute it with that step: every `M`-th node,
-    /// as many per frequency as that step needs to reach `k_y,max(ω)` (which does not depend
-    /// on the step). `None` when the step is not a multiple of this table's (to 1e-9) or the
-    /// table is too short at some frequency. The nodes are the same `(k_y, ω)` up to the
-    /// rounding of `j M dk_y` against `j (M dk_y)`.
+    /// The table on the coarser step `ky_step_rad_m = M dk_y` (`M` a whole number): every
+    /// `M`-th node, the nodes [`crate::transfer::site_transfer`] computes with that step (the
+    /// same `(k_y, ω)` up to the rounding of `j M dk_y` against `j (M dk_y)`), up to
+    /// `k_y,max(ω)` (which does not depend on the step) and as many of the guard nodes beyond
+    /// it as this table holds: up to [`KY_GUARD_POINTS`](super::site) fewer than a direct
+    /// computation, where `h̃` has decayed past the evanescent criterion. `None` when the step
+    /// is not a multiple of this table's (to 1e-9) or the table stops short of `k_y,max`.
     pub fn with_ky_step(&self, ky_step_rad_m: f64) -> Option<TransferFunctions> {
         let ratio = ky_step_rad_m / self.ky_step_rad_m;
         let m = ratio.round();
@@ -169,8 +170,10 @@ impl TransferFunctions {
         let n_r = self.n_receivers();
         let mut n_ky = Vec::with_capacity(self.omega.len());
         for (w, &ky_max) in self.info.ky_max_rad_m.iter().enumerate() {
-            let n = (ky_max / ky_step_rad_m).ceil() as usize + 1 + super::site::KY_GUARD_POINTS;
-            if (n - 1) * m >= self.n_ky[w] {
+            let n_direct =
+                (ky_max / ky_step_rad_m).ceil() as usize + 1 + super::site::KY_GUARD_POINTS;
+            let n = n_direct.min((self.n_ky[w] - 1) / m + 1);
+            if ((n - 1) as f64) * ky_step_rad_m < ky_max * (1.0 - 1e-12) {
                 return None;
             }
             n_ky.push(n);

@@ -35,11 +35,7 @@ fn run(scenario: &Path, out: &Path, cache: &Path) -> f64 {
         .output()
         .expect("roadvib runs");
     let elapsed = t.elapsed().as_secs_f64();
-    assert!(
-        o.status.success(),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     elapsed
 }
 
@@ -66,7 +62,10 @@ fn main() {
         std::fs::write(&p, text).expect("scenario written");
         p
     };
-    let slow = write("v7.toml", text.replace("speed_m_s = 14.0", "speed_m_s = 7.0"));
+    let slow = write(
+        "v7.toml",
+        text.replace("speed_m_s = 14.0", "speed_m_s = 7.0"),
+    );
     let fixed = |v: &str| {
         text.replace("speed_m_s = 14.0", &format!("speed_m_s = {v}"))
             .replace("[computation]", "[computation]\nimage_distance_m = 286.72")
@@ -86,10 +85,16 @@ fn main() {
     let warm_profile: Vec<f64> = (0..REPEATS).map(|_| run(&long, &out, &cache)).collect();
     report("warm, another profile (§3.5.4, l = 2.4 m)", warm_profile);
     let warm_speed: Vec<f64> = (0..REPEATS).map(|_| run(&slow, &out, &cache)).collect();
-    report("warm, another speed (7 m/s on the 14 m/s entry)", warm_speed);
+    report(
+        "warm, another speed (7 m/s on the 14 m/s entry)",
+        warm_speed,
+    );
     run(&fixed14, &out, &cache);
     let warm_fixed: Vec<f64> = (0..REPEATS).map(|_| run(&fixed11, &out, &cache)).collect();
-    report("warm, image_distance_m fixed: 11 m/s on the 14 m/s entry", warm_fixed);
+    report(
+        "warm, image_distance_m fixed: 11 m/s on the 14 m/s entry",
+        warm_fixed,
+    );
 
     let summary = std::fs::read_to_string(out.join("summary.json")).expect("summary");
     let json: serde_json::Value = serde_json::from_str(&summary).expect("json");

@@ -52,6 +52,7 @@ use super::table::{TransferFunctions, TransferInfo, TransferWarning};
 use crate::interaction::bem::{cell_integral, grid_reach_m, BemWorkspace};
 use crate::interaction::{BemParams, InteractionError, StripMesh};
 use crate::road::{road_impedance, RoadSection};
+use crate::scenario::SiteScenario;
 use crate::soil::grid::RAYLEIGH_TO_SHEAR_VELOCITY_MIN;
 use crate::soil::{
     green_2p5d, AxisymmetricKernel, Green2p5d, Green2p5dParams, GreenError, SoilError, SoilProfile,
@@ -59,7 +60,7 @@ use crate::soil::{
 };
 use num_complex::Complex64;
 use rayon::prelude::*;
-use std::cmp::Ordering;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Default `k_y` step \[rad/m\]: `2π df / v` of §3.5.2 (`df = 1/20.48 s`, `v = 14 m/s`), the grid
 /// of the moving-load synthesis ([`TransferGridParams::for_moving_load`]). The transfer
@@ -91,7 +92,7 @@ pub const DEFAULT_KERNEL_POINTS_PER_K_HI: f64 = 64.0;
 
 /// Extra grid points beyond `k_y,max`, so that the cubic interpolation near the end uses
 /// computed values only.
-const KY_GUARD_POINTS: usize = 2;
+pub(crate) const KY_GUARD_POINTS: usize = 2;
 
 /// A receiver in the free field.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -287,6 +288,36 @@ pub fn site_transfer(
     omegas: &[f64],
     grid: &TransferGridParams,
 ) -> Result<TransferFunctions, TransferError> {
+    site_transfer_with_progress(
+        soil,
+        road,
+        x_source_m,
+        receivers,
+        omegas,
+        grid,
+        &no_progress,
+    )
+}
+
+/// A progress report that reports nothing.
+fn no_progress(_done: usize, _total: usize) {}
+
+/// [`site_transfer`] that reports its progress: `progress(done, total)` is called once after
+/// each frequency is finished, from the worker thread that finished it, with `done` the
+/// number of frequencies finished so far and `total = omegas.len()`: on success every value
+/// `1 ..= total` once, not necessarily in order across threads (a failing frequency stops
+/// the reports short). The frequencies are the units of
+/// work: each costs roughly the same (its `k_y` solves grow with ω, the kernel table does
+/// not), so `done / total` tracks the time spent.
+pub fn site_transfer_with_progress(
+    soil: &SoilProfile,
+    road: &RoadSection,
+    x_source_m: f64,
+    receivers: &[Receiver],
+    omegas: &[f64],
+    grid: &TransferGridParams,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<TransferFunctions, TransferError> {
     validate_receivers(receivers)?;
     let depths: Vec<f64> = receivers.iter().map(|r| r.depth_m).collect();
     let kernels = super::road_base::site_kernels(soil, road, &depths)?;
@@ -296,7 +327,7 @@ pub fn site_transfer(
         .iter()
         .map(|(d, k)| (*d, k as &dyn AxisymmetricKernel))
         .collect();
-    transfer_with_kernels(
+    transfer_with_kernels_with_progress(
         &surface,
         &buried_dyn,
         road,
@@ -304,6 +335,27 @@ pub fn site_transfer(
         receivers,
         omegas,
         grid,
+        progress,
+    )
+}
+
+/// The transfer functions of a scenario's site (its soil, road, load position `x_S`,
+/// receivers and the frequencies `ω_m`, `m = 1 … N/2` of its grid), reporting progress as
+/// [`site_transfer_with_progress`]: the same table as
+/// [`crate::prediction::site_transfer_functions`].
+pub fn site_transfer_functions_with_progress(
+    site: &SiteScenario,
+    grid: &TransferGridParams,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<TransferFunctions, TransferError> {
+    site_transfer_with_progress(
+        &site.soil,
+        &site.road,
+        site.x_source_m,
+        &site.transfer_receivers(),
+        &site.transfer_omegas(),
+        grid,
+        progress,
     )
 }
 
@@ -337,6 +389,30 @@ pub fn transfer_with_kernels(
     receivers: &[Receiver],
     omegas: &[f64],
     grid: &TransferGridParams,
+) -> Result<TransferFunctions, TransferError> {
+    transfer_with_kernels_with_progress(
+        surface,
+        buried,
+        road,
+        x_source_m,
+        receivers,
+        omegas,
+        grid,
+        &no_progress,
+    )
+}
+
+/// [`transfer_with_kernels`] reporting progress as [`site_transfer_with_progress`].
+#[allow(clippy::too_many_arguments)]
+pub fn transfer_with_kernels_with_progress(
+    surface: &dyn AxisymmetricKernel,
+    buried: &[(f64, &dyn AxisymmetricKernel)],
+    road: &RoadSection,
+    x_source_m: f64,
+    receivers: &[Receiver],
+    omegas: &[f64],
+    grid: &TransferGridParams,
+    progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<TransferFunctions, TransferError> {
     validate_receivers(receivers)?;
     grid.bem.validate()?;
@@ -379,7 +455,8 @@ pub fn transfer_with_kernels(
         .into());
     }
     if let Some((_, k)) = buried.iter().find(|(_, k)| {
-        k.source_receiver_separation_m().partial_cmp(&0.0) != Some(Ordering::Greater)
+        let separation_m = k.source_receiver_separation_m();
+        separation_m.is_nan() || separation_m <= 0.0
     }) {
         return Err(TransferError::BadParameter {
             name: "source_receiver_separation_m",
@@ -429,6 +506,7 @@ pub fn transfer_with_kernels(
     };
     let surface = DynKernel(surface);
 
+    let finished = AtomicUsize::new(0);
     let per_frequency: Vec<Result<FrequencyBlock, TransferError>> = omegas
         .par_iter()
         .map(|&omega| {
@@ -436,7 +514,7 @@ pub fn transfer_with_kernels(
             let ky_max = k_hi.hypot(grid.evanescent_nepers / d_min_m);
             let n_ky = (ky_max / grid.ky_step_rad_m).ceil() as usize + 1 + KY_GUARD_POINTS;
             let ky: Vec<f64> = (0..n_ky).map(|j| j as f64 * grid.ky_step_rad_m).collect();
-            match grid.route {
+            let block = match grid.route {
                 GreenRoute::FftCells => frequency_block(
                     &surface, buried, road, &mesh, x_source_m, receivers, omega, &ky, ky_max,
                     x_max_m, dx_m, grid,
@@ -452,7 +530,9 @@ pub fn transfer_with_kernels(
                         warnings: b.warnings.into_iter().map(TransferWarning::Green).collect(),
                     })
                 }
-            }
+            };
+            progress(finished.fetch_add(1, Ordering::Relaxed) + 1, omegas.len());
+            block
         })
         .collect();
 

@@ -16,7 +16,7 @@
 //! FNV-1a checksum and is recomputed. Entries with warnings are not stored (warnings are not
 //! serialised, and a doubtful result should be recomputed and seen).
 //!
-//! Format (little-endian): `RVSITE01`, key (u64 length + UTF-8), then the arrays of
+//! Format (little-endian): `RVSITE02` (02: entries keyed without the k_y step, and tables after the change of the below-surface truncation; older entries are never read), key (u64 length + UTF-8), then the arrays of
 //! [`TransferFunctions`] each as u64 length + values, then the u64 checksum of all preceding
 //! bytes.
 
@@ -25,7 +25,7 @@ use num_complex::Complex64;
 use roadvib::transfer::{Receiver, TransferFunctions, TransferGridParams, TransferInfo};
 use std::path::{Path, PathBuf};
 
-const MAGIC: &[u8; 8] = b"RVSITE01";
+const MAGIC: &[u8; 8] = b"RVSITE02";
 
 /// The cache folder: `--cache-dir`, else `$ROADVIB_CACHE_DIR`, else `$XDG_CACHE_HOME/roadvib`,
 /// else `$HOME/.cache/roadvib`, else `.roadvib-cache` in the working directory.

@@ -16,9 +16,10 @@
 //! FNV-1a checksum and is recomputed. Entries with warnings are not stored (warnings are not
 //! serialised, and a doubtful result should be recomputed and seen).
 //!
-//! Format (little-endian): `RVSITE02` (02: entries keyed without the k_y step, and tables after the change of the below-surface truncation; older entries are never read), key (u64 length + UTF-8), then the arrays of
+//! Format (little-endian): `RVSITE02`, key (u64 length + UTF-8), then the arrays of
 //! [`TransferFunctions`] each as u64 length + values, then the u64 checksum of all preceding
-//! bytes.
+//! bytes. Version 02 keys entries without the `k_y` step and holds tables computed after the
+//! change of the below-surface truncation; entries of version 01 are never read.
 
 use anyhow::{Context, Result};
 use num_complex::Complex64;

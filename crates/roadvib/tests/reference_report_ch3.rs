@@ -16,8 +16,13 @@ fn example(name: &str) -> std::path::PathBuf {
 /// Table 3.2, l = 1.2 m (§3.5.2): 1.6, 0.9, 0.6, 0.5, 0.4 mm/s at 8–40 m, printed to 0.1 mm/s;
 /// the issue asks for 25 %. The TRRL estimates 2.4, 1.2, 0.8 mm/s at 8, 24, 40 m (±0.05).
 /// l = 2.4 m (§3.5.4, L = 8.8 m): 0.4, 0.3, 0.2, 0.1, 0.1 mm/s; reported, and checked only for
-/// the factor-of-3 reduction the longer ramps bring at 8 m (see the closing note: the 8 m and
-/// 32 m values are outside the table's rounding).
+/// the reduction "by a factor of 3 to 4" of §3.5.4 at 8 m: we get 0.541 mm/s at 8 m and
+/// 0.159 at 32 m, outside the table's rounding. Not a grid effect: images 4× farther
+/// (`image_distance_m` 1147 m) change 8 m by < 0.2 %, N = 4096 by 0 %. The longer ramps move
+/// the load to the body modes (excitation v/(L + l) = 1.25 Hz against 1.32 and 1.67 Hz):
+/// 58 % of the 8 m velocity energy lies below 3 Hz (11 % for l = 1.2 m), and the 8 m peak
+/// falls to 0.47 / 0.37 mm/s without the content below 2 / 3 Hz, so the gap sits in the
+/// body-mode loads, which the report's model and ours take from the same table 2.3 vehicle.
 #[test]
 fn table_3_2_vertical_ppv() {
     let short = load_source_scenario(&example("plateau_volvo_fe7.toml")).unwrap();

@@ -13,20 +13,21 @@
 //! An entry never serves stale results: the full description of the site inputs (`key`, the
 //! `Debug` text of every input, which prints `f64` exactly) is stored in the entry and compared
 //! on load, not just its hash. A truncated or corrupt entry fails its length checks or its
-//! FNV-1a checksum and is recomputed. Entries with warnings are not stored (warnings are not
+//! checksum and is recomputed. Entries with warnings are not stored (warnings are not
 //! serialised, and a doubtful result should be recomputed and seen).
 //!
-//! Format (little-endian): `RVSITE02`, key (u64 length + UTF-8), then the arrays of
+//! Format (little-endian): `RVSITE03`, key (u64 length + UTF-8), then the arrays of
 //! [`TransferFunctions`] each as u64 length + values, then the u64 checksum of all preceding
-//! bytes. Version 02 keys entries without the `k_y` step and holds tables computed after the
-//! change of the below-surface truncation; entries of version 01 are never read.
+//! bytes ([`checksum`]). Version 02 keyed entries without the `k_y` step and holds tables
+//! computed after the change of the below-surface truncation; 03 has the word-wise checksum.
+//! Entries of other versions are never read.
 
 use anyhow::{Context, Result};
 use num_complex::Complex64;
 use roadvib::transfer::{Receiver, TransferFunctions, TransferGridParams, TransferInfo};
 use std::path::{Path, PathBuf};
 
-const MAGIC: &[u8; 8] = b"RVSITE02";
+const MAGIC: &[u8; 8] = b"RVSITE03";
 
 /// The cache folder: `--cache-dir`, else `$ROADVIB_CACHE_DIR`, else `$XDG_CACHE_HOME/roadvib`,
 /// else `$HOME/.cache/roadvib`, else `.roadvib-cache` in the working directory.
@@ -44,6 +45,20 @@ pub fn cache_dir(flag: Option<&Path>) -> PathBuf {
         return PathBuf::from(p).join(".cache").join("roadvib");
     }
     PathBuf::from(".roadvib-cache")
+}
+
+/// The entry's checksum: FNV-1a over 8-byte little-endian words (then the remaining
+/// bytes), eight times fewer multiplications than byte-wise FNV-1a for a 30 MB table; any
+/// changed byte changes its word and so, but for a 2^-64 chance, the sum.
+fn checksum(bytes: &[u8]) -> u64 {
+    let mut words = bytes.chunks_exact(8);
+    let h = words.by_ref().fold(0xcbf2_9ce4_8422_2325_u64, |h, w| {
+        (h ^ u64::from_le_bytes(w.try_into().expect("8 bytes"))).wrapping_mul(0x0100_0000_01b3)
+    });
+    words
+        .remainder()
+        .iter()
+        .fold(h, |h, b| (h ^ *b as u64).wrapping_mul(0x0100_0000_01b3))
 }
 
 /// FNV-1a, 64 bits.
@@ -95,6 +110,25 @@ impl Reader<'_> {
     }
     fn u64(&mut self) -> Option<u64> {
         Some(u64::from_le_bytes(self.take(8)?.try_into().ok()?))
+    }
+    /// An array of f64 as written by [`Writer::f64s`], read as complex `[re, im]` groups of
+    /// `N`: one pass over the bytes, no intermediate vectors (the table is ≈ 30 MB).
+    fn complex_arrays<const N: usize>(&mut self) -> Option<Vec<[Complex64; N]>> {
+        let n = usize::try_from(self.u64()?).ok()?;
+        if n % (2 * N) != 0 {
+            return None;
+        }
+        let raw = self.take(n.checked_mul(8)?)?;
+        let f = |b: &[u8]| f64::from_le_bytes(b.try_into().expect("8 bytes"));
+        Some(
+            raw.chunks_exact(16 * N)
+                .map(|c| {
+                    std::array::from_fn(|i| {
+                        Complex64::new(f(&c[16 * i..16 * i + 8]), f(&c[16 * i + 8..16 * i + 16]))
+                    })
+                })
+                .collect(),
+        )
     }
     fn f64s(&mut self) -> Option<Vec<f64>> {
         let n = usize::try_from(self.u64()?).ok()?;
@@ -158,7 +192,7 @@ pub fn store(dir: &Path, key: &str, tf: &TransferFunctions) -> Result<()> {
             .collect::<Vec<_>>()
             .into_iter(),
     );
-    let sum = fnv1a(&w.0);
+    let sum = checksum(&w.0);
     w.u64(sum);
     let path = entry_path(dir, key, tf.ky_step_rad_m);
     crate::output::write_atomic(&path, |out| {
@@ -200,7 +234,7 @@ pub fn load(dir: &Path, key: &str, params: &TransferGridParams) -> Option<Transf
 fn read_entry(path: &Path, key: &str, params: &TransferGridParams) -> Option<TransferFunctions> {
     let bytes = std::fs::read(path).ok()?;
     let (body, sum) = bytes.split_at(bytes.len().checked_sub(8)?);
-    if fnv1a(body) != u64::from_le_bytes(sum.try_into().ok()?) {
+    if checksum(body) != u64::from_le_bytes(sum.try_into().ok()?) {
         return None;
     }
     let mut r = Reader { bytes: body, at: 0 };
@@ -223,14 +257,8 @@ fn read_entry(path: &Path, key: &str, params: &TransferGridParams) -> Option<Tra
     let scalars = r.f64s()?;
     let n_ky: Vec<usize> = r.f64s()?.iter().map(|&v| v as usize).collect();
     let offsets: Vec<usize> = r.f64s()?.iter().map(|&v| v as usize).collect();
-    let values: Vec<[Complex64; 3]> = complexes(&r.f64s()?)
-        .chunks_exact(3)
-        .map(|c| [c[0], c[1], c[2]])
-        .collect();
-    let soil_impedance: Vec<[Complex64; 2]> = complexes(&r.f64s()?)
-        .chunks_exact(2)
-        .map(|c| [c[0], c[1]])
-        .collect();
+    let values: Vec<[Complex64; 3]> = r.complex_arrays()?;
+    let soil_impedance: Vec<[Complex64; 2]> = r.complex_arrays()?;
     let ky_max_rad_m = r.f64s()?;
     let n_fft: Vec<usize> = r.f64s()?.iter().map(|&v| v as usize).collect();
     let kk_s_at_ky0 = complexes(&r.f64s()?)

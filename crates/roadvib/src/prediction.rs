@@ -12,7 +12,7 @@ use crate::moving_load::{
 };
 use crate::response::{ppv, PeakRefinement, PpvSummary, ResponseError};
 use crate::scenario::{ScenarioError, SiteScenario, SourceScenario};
-use crate::transfer::{site_transfer, TransferError, TransferFunctions, TransferGridParams};
+use crate::transfer::{TransferError, TransferFunctions, TransferGridParams};
 use crate::vehicle::AxleLoads;
 
 /// Oversampling of the velocity records when their peaks are taken: the band-limited peak
@@ -56,14 +56,7 @@ pub fn site_transfer_functions(
     site: &SiteScenario,
     grid: &TransferGridParams,
 ) -> Result<TransferFunctions, TransferError> {
-    site_transfer(
-        &site.soil,
-        &site.road,
-        site.x_source_m,
-        &site.transfer_receivers(),
-        &site.transfer_omegas(),
-        grid,
-    )
+    crate::transfer::site_transfer_functions_with_progress(site, grid, &|_, _| {})
 }
 
 /// The grid parameters of `site`'s transfer functions for a vehicle at `speed_m_s`: the

@@ -47,7 +47,10 @@ pub struct RunArgs {
     #[arg(long)]
     plot: bool,
     /// Folder of the site cache (default: $ROADVIB_CACHE_DIR, else $XDG_CACHE_HOME/roadvib,
-    /// else ~/.cache/roadvib). Delete the folder to clear the cache.
+    /// else ~/.cache/roadvib). Delete the folder to clear the cache. The site (soil, road,
+    /// receivers, grid) is stored without the speed: an entry serves every speed whose k_y
+    /// step 2π df / v is a whole multiple of its own (v/2, v/3, …), and every speed when the
+    /// scenario fixes [computation] image_distance_m.
     #[arg(long)]
     cache_dir: Option<PathBuf>,
     /// Compute the site's transfer functions even if a cached copy exists, and store nothing.

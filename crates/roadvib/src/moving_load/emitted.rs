@@ -3,6 +3,7 @@
 use super::synthesis::AxleLoad;
 use super::MovingLoadError;
 use crate::fourier::{forward_real, inverse_real, Signal, TimeGrid};
+use crate::transfer::table::cubic_weights;
 use num_complex::Complex64;
 
 /// Largest zero-padded record `r N` [samples] transformed by FFT (64 MiB of spectrum per
@@ -212,16 +213,6 @@ impl ContinuousLoads {
         }
         g * Complex64::from_polar(1.0, -omega_rad_s * self.centre_s)
     }
-}
-
-/// Weights of the cubic Lagrange interpolation at `s ∈ [0, 1)` on the nodes `−1, 0, 1, 2`.
-fn cubic_weights(s: f64) -> [f64; 4] {
-    [
-        -s * (s - 1.0) * (s - 2.0) / 6.0,
-        (s + 1.0) * (s - 1.0) * (s - 2.0) / 2.0,
-        -(s + 1.0) * s * (s - 2.0) / 2.0,
-        (s + 1.0) * s * (s - 1.0) / 6.0,
-    ]
 }
 
 #[cfg(test)]

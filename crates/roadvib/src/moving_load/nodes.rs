@@ -27,7 +27,6 @@ use super::site::SiteTransfer;
 use super::synthesis::{AxleLoad, MovingLoadResponse};
 use super::transfer::{TransferFunction, KY_PARITY};
 use super::MovingLoadError;
-use crate::fourier::Spectrum;
 use num_complex::Complex64;
 use rayon::prelude::*;
 use std::f64::consts::PI;
@@ -63,23 +62,13 @@ pub fn moving_load_response_on_nodes(
     let n_rec = site.n_receivers();
     let n_axles = axles.len();
     let scale = dk / (2.0 * PI);
-    // ξ₂ − y_k per receiver and axle, and the phase step exp(−i Δk (ξ₂ − y_k)) along q.
-    let offsets: Vec<f64> = (0..n_rec)
-        .flat_map(|rec| {
-            let y = site.receiver(rec).y_m;
-            axles.iter().map(move |a| y - a.y0_m)
-        })
-        .collect();
-    let phase_steps: Vec<Complex64> = offsets
-        .iter()
-        .map(|dy| Complex64::from_polar(1.0, -dk * dy))
-        .collect();
+    let (offsets, phase_steps) = super::synthesis::path_offsets(site, axles, dk);
     // Tolerance for an Ω on the Nyquist frequency (trapezoidal weight 1/2 there, as on the
     // emitted grid).
     let on_nyquist = 1e-9 * d_omega;
 
     let omegas = grid.omegas();
-    let per_frequency: Vec<(Vec<[Complex64; 3]>, f64, bool)> = omegas
+    let per_frequency: Vec<(Vec<[Complex64; 3]>, f64)> = omegas
         .par_iter()
         .enumerate()
         .map_init(
@@ -95,7 +84,7 @@ pub fn moving_load_response_on_nodes(
                 let (q_lo, q_hi) = (q_lo.max(1 - n_ky), q_hi.min(n_ky - 1));
                 let truncated = ky_needed > (n_ky - 1) as f64 * dk;
                 if q_lo > q_hi {
-                    return (out, 0.0, truncated);
+                    return (out, 0.0);
                 }
                 let len = (q_hi - q_lo + 1) as usize;
                 // ĝ_k(ω_m − k_q v) for the nodes in range, axle-major.
@@ -145,35 +134,16 @@ pub fn moving_load_response_on_nodes(
                         edge_ratio = edge_ratio.max((edge / peak).sqrt());
                     }
                 }
-                (out, edge_ratio, truncated)
+                (out, edge_ratio)
             },
         )
         .collect();
-    let (worst_m, edge_ratio) =
-        per_frequency
-            .iter()
-            .map(|(_, e, _)| *e)
-            .enumerate()
-            .fold(
-                (0, 0.0),
-                |best, (m, e)| if e > best.1 { (m, e) } else { best },
-            );
+    let (displacement, worst_m, edge_ratio) = super::synthesis::assemble(grid, &per_frequency);
     let info: SynthesisInfo = info0.with_truncation(
         ky_needed,
         site.ky_max_rad_m(omegas[worst_m]),
         edge_ratio,
         grid.frequencies_hz()[worst_m],
     );
-    let displacement = (0..n_rec)
-        .map(|rec| {
-            std::array::from_fn(|i| Spectrum {
-                grid,
-                values: per_frequency
-                    .iter()
-                    .map(|(row, _, _)| row[rec][i])
-                    .collect(),
-            })
-        })
-        .collect();
     Ok(MovingLoadResponse { displacement, info })
 }

@@ -214,17 +214,7 @@ pub fn moving_load_response<T: TransferFunction>(
     // eq. (2.44): the factor dω̃ / 2πv.
     let scale = d_omega_e / (2.0 * PI * speed_m_s);
 
-    // ξ₂ − y_k per receiver and axle, and the phase step exp(−i Δk (ξ₂ − y_k)) along j.
-    let offsets: Vec<f64> = (0..n_rec)
-        .flat_map(|rec| {
-            let y = transfer.receiver(rec).y_m;
-            axles.iter().map(move |a| y - a.y0_m)
-        })
-        .collect();
-    let phase_steps: Vec<Complex64> = offsets
-        .iter()
-        .map(|dy| Complex64::from_polar(1.0, -dk * dy))
-        .collect();
+    let (offsets, phase_steps) = path_offsets(transfer, axles, dk);
     let j_limit_max = j_limits.iter().map(|(j, _)| *j).max().unwrap_or(0);
     let window_len = (2 * n_band.min(j_limit_max) + 1) as usize; // longest j range of one ω_m
 
@@ -285,6 +275,42 @@ pub fn moving_load_response<T: TransferFunction>(
             },
         )
         .collect();
+    let (displacement, worst_m, edge_ratio) = assemble(grid, &per_frequency);
+    let info = info.with_truncation(
+        ky_needed,
+        transfer.ky_max_rad_m(omegas[worst_m]),
+        edge_ratio,
+        grid.frequencies_hz()[worst_m],
+    );
+    Ok(MovingLoadResponse { displacement, info })
+}
+
+/// `ξ₂ − y_k` per receiver and axle (receiver-major), and the phase step
+/// `exp(−i Δk (ξ₂ − y_k))` of eq. (2.44) from one wavenumber to the next.
+pub(super) fn path_offsets<T: TransferFunction>(
+    transfer: &T,
+    axles: &[AxleLoad],
+    dk: f64,
+) -> (Vec<f64>, Vec<Complex64>) {
+    let offsets: Vec<f64> = (0..transfer.n_receivers())
+        .flat_map(|rec| {
+            let y = transfer.receiver(rec).y_m;
+            axles.iter().map(move |a| y - a.y0_m)
+        })
+        .collect();
+    let phase_steps = offsets
+        .iter()
+        .map(|dy| Complex64::from_polar(1.0, -dk * dy))
+        .collect();
+    (offsets, phase_steps)
+}
+
+/// The per-frequency rows `(û per receiver, edge ratio)` as spectra per receiver and
+/// component, with the frequency index of the largest edge ratio and that ratio.
+pub(super) fn assemble(
+    grid: TimeGrid,
+    per_frequency: &[(Vec<[Complex64; 3]>, f64)],
+) -> (Vec<[Spectrum; 3]>, usize, f64) {
     let (worst_m, edge_ratio) =
         per_frequency
             .iter()
@@ -294,13 +320,7 @@ pub fn moving_load_response<T: TransferFunction>(
                 (0, 0.0),
                 |best, (m, e)| if e > best.1 { (m, e) } else { best },
             );
-    let info = info.with_truncation(
-        ky_needed,
-        transfer.ky_max_rad_m(omegas[worst_m]),
-        edge_ratio,
-        grid.frequencies_hz()[worst_m],
-    );
-
+    let n_rec = per_frequency.first().map_or(0, |(row, _)| row.len());
     let displacement = (0..n_rec)
         .map(|rec| {
             std::array::from_fn(|i| Spectrum {
@@ -309,7 +329,7 @@ pub fn moving_load_response<T: TransferFunction>(
             })
         })
         .collect();
-    Ok(MovingLoadResponse { displacement, info })
+    (displacement, worst_m, edge_ratio)
 }
 
 /// Per-thread buffers of the synthesis: the loads' window for one receiver frequency and the

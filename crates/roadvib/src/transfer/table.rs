@@ -113,7 +113,7 @@ pub struct TransferFunctions {
 
 /// Weights of the cubic Lagrange interpolation at `s ∈ [0, 1]` between the nodes 1 and 2 of
 /// the four nodes `−1, 0, 1, 2` (shifted so node 0 is the lower neighbour).
-fn cubic_weights(s: f64) -> [f64; 4] {
+pub(crate) fn cubic_weights(s: f64) -> [f64; 4] {
     [
         -s * (s - 1.0) * (s - 2.0) / 6.0,
         (s + 1.0) * (s - 1.0) * (s - 2.0) / 2.0,

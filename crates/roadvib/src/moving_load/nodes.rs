@@ -70,17 +70,7 @@ pub fn moving_load_response_on_nodes(
     let (group_of, group_first) = receivers_by_y(site);
     // A receiver's table column is its (x, depth): the receivers of one column (a map's y line)
     // take each node of the table once. The truncation diagnostic depends on the column alone.
-    let mut columns: Vec<usize> = (0..site.n_receivers()).map(|r| site.column(r)).collect();
-    columns.sort_unstable();
-    columns.dedup();
-    let receivers_of: Vec<Vec<usize>> = columns
-        .iter()
-        .map(|&c| {
-            (0..site.n_receivers())
-                .filter(|&r| site.column(r) == c)
-                .collect()
-        })
-        .collect();
+    let layout = ColumnLayout::of(site, &group_of);
     let n_groups = group_first.len();
     // Tolerance for an Ω on the Nyquist frequency (trapezoidal weight 1/2 there, as on the
     // emitted grid).
@@ -91,14 +81,19 @@ pub fn moving_load_response_on_nodes(
         .par_iter()
         .enumerate()
         .map_init(
-            || {
-                (
-                    Vec::new(),
-                    vec![Complex64::new(0.0, 0.0); n_axles],
-                    Vec::new(),
-                )
+            || Buffers {
+                window: Vec::new(),
+                phase: vec![Complex64::new(0.0, 0.0); n_axles],
+                sources: Sources::default(),
+                h_column: Vec::new(),
             },
-            |(window, phase, sources): &mut Buffers, (m, &omega)| {
+            |buffers: &mut Buffers, (m, &omega)| {
+                let Buffers {
+                    window,
+                    phase,
+                    sources,
+                    h_column,
+                } = buffers;
                 let mut out = vec![[Complex64::new(0.0, 0.0); 3]; n_rec];
                 let w = site.row_of_index(m);
                 let n_ky = table.n_ky[w] as i64;
@@ -127,9 +122,8 @@ pub fn moving_load_response_on_nodes(
                 let block = &table.values[table.offsets[w]..table.offsets[w + 1]];
                 // Σ_k ĝ_k exp[−i k_q (ξ₂ − y_k)] per receiver y and node.
                 let k_lo = q_lo as f64 * dk;
-                // Node-major: sources[i_q n_groups + group].
-                sources.clear();
-                sources.resize(len * n_groups, Complex64::new(0.0, 0.0));
+                // Node-major, real and imaginary parts apart: sources.re[i_q n_groups + group].
+                sources.reset(len * n_groups);
                 for (g, &rec) in group_first.iter().enumerate() {
                     let offsets = &offsets[rec * n_axles..(rec + 1) * n_axles];
                     let steps = &phase_steps[rec * n_axles..(rec + 1) * n_axles];
@@ -142,7 +136,8 @@ pub fn moving_load_response_on_nodes(
                             source += window[a * len + i_q] * *p;
                             *p *= step;
                         }
-                        sources[i_q * n_groups + g] = source;
+                        sources.re[i_q * n_groups + g] = source.re;
+                        sources.im[i_q * n_groups + g] = source.im;
                     }
                 }
                 // |h̃| at the table's last node against its largest over the nodes in range,
@@ -150,7 +145,7 @@ pub fn moving_load_response_on_nodes(
                 // |h̃|).
                 let mut edge_ratio: f64 = 0.0;
                 if truncated {
-                    for &column in &columns {
+                    for &column in &layout.columns {
                         let (mut peak, mut edge): (f64, f64) = (0.0, 0.0);
                         for q in q_lo..=q_hi {
                             let node = block[q.unsigned_abs() as usize * n_columns + column];
@@ -165,25 +160,18 @@ pub fn moving_load_response_on_nodes(
                         }
                     }
                 }
-                // Each receiver sums its nodes in ascending q, as one receiver at a time would.
-                for (&column, receivers) in columns.iter().zip(&receivers_of) {
-                    for (i_q, q) in (q_lo..=q_hi).enumerate() {
-                        let node = block[q.unsigned_abs() as usize * n_columns + column];
-                        let h: [Complex64; 3] = if q < 0 {
-                            std::array::from_fn(|c| node[c] * KY_PARITY[c])
-                        } else {
-                            node
-                        };
-                        let sources = &sources[i_q * n_groups..(i_q + 1) * n_groups];
-                        for &rec in receivers {
-                            let source = sources[group_of[rec]];
-                            let u = &mut out[rec];
-                            for c in 0..3 {
-                                u[c] += source * h[c];
-                            }
-                        }
-                    }
-                }
+                // Each receiver sums its nodes in ascending q with the operations of
+                // `Complex64`'s `*` and `+=`, as one receiver at a time would (the same bits).
+                sum_nodes(
+                    &mut out,
+                    h_column,
+                    block,
+                    n_columns,
+                    sources,
+                    n_groups,
+                    &layout,
+                    q_lo..=q_hi,
+                );
                 (out, edge_ratio)
             },
         )
@@ -198,9 +186,160 @@ pub fn moving_load_response_on_nodes(
     Ok(MovingLoadResponse { displacement, info })
 }
 
+/// Receivers of one column summed together, in the lanes of a vector register.
+const LANES: usize = 4;
+
+/// The node sums of one frequency (eq. 2.43's inner sum): every receiver's
+/// `Σ_q source(q, y) h̃(q, column)` in ascending `q`, into `out`. A column's `h̃` is gathered
+/// once (parity applied) and its receivers of consecutive y groups are summed [`LANES`] at a
+/// time with the sums in registers. Compiled for AVX2 as well as the baseline and chosen at run
+/// time: the same operations in the same order (no fused multiply–add), so the same bits on
+/// every machine, twice the width where the CPU has it.
+#[multiversion::multiversion(targets("x86_64+avx+avx2", "x86_64+avx"))]
+#[allow(clippy::too_many_arguments)]
+fn sum_nodes(
+    out: &mut [[Complex64; 3]],
+    h_column: &mut Vec<[Complex64; 3]>,
+    block: &[[Complex64; 3]],
+    n_columns: usize,
+    sources: &Sources,
+    n_groups: usize,
+    layout: &ColumnLayout,
+    nodes: std::ops::RangeInclusive<i64>,
+) {
+    for (i_c, &column) in layout.columns.iter().enumerate() {
+        h_column.clear();
+        h_column.extend(nodes.clone().map(|q| {
+            let node = block[q.unsigned_abs() as usize * n_columns + column];
+            if q < 0 {
+                std::array::from_fn(|c| node[c] * KY_PARITY[c])
+            } else {
+                node
+            }
+        }));
+        let receivers = &layout.receiver_of_slot[layout.slots[i_c].clone()];
+        let groups = &layout.group_of_slot[layout.slots[i_c].clone()];
+        match layout.first_group[i_c] {
+            Some(g0) => {
+                let mut chunks = receivers.chunks_exact(LANES);
+                for (k, chunk) in chunks.by_ref().enumerate() {
+                    let sums = lane_sums::<LANES>(h_column, sources, n_groups, g0 + k * LANES);
+                    for (&rec, sum) in chunk.iter().zip(sums) {
+                        out[rec] = sum;
+                    }
+                }
+                let rest = chunks.remainder();
+                let first = g0 + receivers.len() - rest.len();
+                for (j, &rec) in rest.iter().enumerate() {
+                    out[rec] = lane_sums::<1>(h_column, sources, n_groups, first + j)[0];
+                }
+            }
+            None => {
+                for (&rec, &g) in receivers.iter().zip(groups) {
+                    out[rec] = lane_sums::<1>(h_column, sources, n_groups, g)[0];
+                }
+            }
+        }
+    }
+}
+
+/// `Σ_q source(q, g + l) h(q)` for the `L` consecutive groups `g, g + 1, …`, in ascending `q`
+/// with `Complex64`'s `*` then `+=` per component, the sums kept in registers (inlined, so into
+/// [`sum_nodes`]' AVX version too).
+#[inline(always)]
+fn lane_sums<const L: usize>(
+    h_column: &[[Complex64; 3]],
+    sources: &Sources,
+    n_groups: usize,
+    g: usize,
+) -> [[Complex64; 3]; L] {
+    let mut re = [[0.0_f64; L]; 3];
+    let mut im = [[0.0_f64; L]; 3];
+    for (i_q, h) in h_column.iter().enumerate() {
+        let at = i_q * n_groups + g;
+        let s_re: &[f64; L] = sources.re[at..at + L].try_into().expect("L sources");
+        let s_im: &[f64; L] = sources.im[at..at + L].try_into().expect("L sources");
+        for c in 0..3 {
+            let (h_re, h_im) = (h[c].re, h[c].im);
+            for l in 0..L {
+                re[c][l] += s_re[l] * h_re - s_im[l] * h_im;
+                im[c][l] += s_re[l] * h_im + s_im[l] * h_re;
+            }
+        }
+    }
+    std::array::from_fn(|l| std::array::from_fn(|c| Complex64::new(re[c][l], im[c][l])))
+}
+
 /// Per-thread buffers of the synthesis: the loads' spectra on the nodes, the running phases
-/// of the axles, the source terms per receiver y.
-type Buffers = (Vec<Complex64>, Vec<Complex64>, Vec<Complex64>);
+/// of the axles, the source terms per receiver y, one column's `h̃` on the nodes.
+struct Buffers {
+    window: Vec<Complex64>,
+    phase: Vec<Complex64>,
+    sources: Sources,
+    h_column: Vec<[Complex64; 3]>,
+}
+
+/// Source terms per (node, receiver y), real and imaginary parts apart.
+#[derive(Default)]
+struct Sources {
+    re: Vec<f64>,
+    im: Vec<f64>,
+}
+
+impl Sources {
+    fn reset(&mut self, n: usize) {
+        for v in [&mut self.re, &mut self.im] {
+            v.clear();
+            v.resize(n, 0.0);
+        }
+    }
+}
+
+/// The receivers ordered by table column (a receiver's (x, depth)), each column's receivers in
+/// a contiguous range of slots: a column's slots take each node of the table once.
+struct ColumnLayout {
+    /// The distinct columns, ascending.
+    columns: Vec<usize>,
+    /// The slots of each column's receivers.
+    slots: Vec<std::ops::Range<usize>>,
+    /// The receiver in each slot.
+    receiver_of_slot: Vec<usize>,
+    /// The y group of each slot's receiver.
+    group_of_slot: Vec<usize>,
+    /// Where a column's receivers have consecutive y groups `g0, g0 + 1, …` (a map's y line),
+    /// `g0`: their sources are then one contiguous slice.
+    first_group: Vec<Option<usize>>,
+}
+
+impl ColumnLayout {
+    fn of(site: &SiteTransfer<'_>, group_of: &[usize]) -> Self {
+        let mut columns: Vec<usize> = (0..site.n_receivers()).map(|r| site.column(r)).collect();
+        columns.sort_unstable();
+        columns.dedup();
+        let mut layout = ColumnLayout {
+            slots: Vec::with_capacity(columns.len()),
+            receiver_of_slot: Vec::with_capacity(site.n_receivers()),
+            group_of_slot: Vec::with_capacity(site.n_receivers()),
+            first_group: Vec::with_capacity(columns.len()),
+            columns,
+        };
+        for &column in &layout.columns {
+            let start = layout.receiver_of_slot.len();
+            layout
+                .receiver_of_slot
+                .extend((0..site.n_receivers()).filter(|&r| site.column(r) == column));
+            let groups: Vec<usize> = layout.receiver_of_slot[start..]
+                .iter()
+                .map(|&r| group_of[r])
+                .collect();
+            let consecutive = groups.windows(2).all(|w| w[1] == w[0] + 1);
+            layout.first_group.push(consecutive.then_some(groups[0]));
+            layout.group_of_slot.extend(groups);
+            layout.slots.push(start..layout.receiver_of_slot.len());
+        }
+        layout
+    }
+}
 
 /// The receivers grouped by their y (bit for bit): the group of each receiver and the first
 /// receiver of each group.

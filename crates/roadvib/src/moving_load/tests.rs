@@ -696,3 +696,49 @@ fn node_route_serves_other_speeds_than_the_tables() {
         }
     }
 }
+
+/// Exact property: receivers sharing a table column (a map's y line) are summed together —
+/// four at a time where their y groups are consecutive, one at a time otherwise — with the
+/// operations of a receiver alone, so each receiver's response is the same to the bit as when
+/// it is the synthesis's only receiver. Lines of 11 receivers (two chunks of 4 and 3 left
+/// over), then the same receivers shuffled so that no column's y groups are consecutive.
+#[test]
+fn receivers_sharing_a_column_get_the_bits_of_a_receiver_alone() {
+    let grid = TimeGrid::new(256, 0.01, -1.0).unwrap();
+    let speed = 14.0;
+    let wave = site(0.5, vec![receiver(8.0, 0.0, 0.0), receiver(24.0, 0.0, 1.0)], &grid);
+    let table = site_table_of(&wave, grid, 2.0 * PI * grid.df_hz() / speed);
+    let axles = [
+        AxleLoad {
+            spectrum: spectrum_of(grid, |t| ricker(t, 0.0, 8.0, 2.0e4)),
+            y0_m: 0.0,
+        },
+        AxleLoad {
+            spectrum: spectrum_of(grid, |t| ricker(t, 0.3, 12.0, 1.0e4)),
+            y0_m: -4.0,
+        },
+    ];
+    let lines: Vec<Receiver> = [(8.0, 0.0), (24.0, 1.0)]
+        .iter()
+        .flat_map(|&(x, d)| (0..11).map(move |j| receiver(x, -10.0 + 2.0 * j as f64, d)))
+        .collect();
+    let mut shuffled = lines.clone();
+    shuffled.swap(0, 5);
+    shuffled.swap(12, 20);
+    shuffled.reverse();
+    shuffled.swap(3, 14);
+    for receivers in [&lines, &shuffled] {
+        let st = SiteTransfer::with_receivers(&table, grid, C_M_S, receivers).unwrap();
+        let together = moving_load_response_on_nodes(&st, &axles, speed).unwrap();
+        for (r, u) in receivers.iter().zip(&together.displacement) {
+            let one = SiteTransfer::with_receivers(&table, grid, C_M_S, &[*r]).unwrap();
+            let alone = moving_load_response_on_nodes(&one, &axles, speed).unwrap();
+            for c in 0..3 {
+                assert!(
+                    u[c].values == alone.displacement[0][c].values,
+                    "receiver {r:?}, component {c}"
+                );
+            }
+        }
+    }
+}

@@ -239,28 +239,127 @@ fn encode(key: &SiteKey, tf: &TransferFunctions) -> Vec<u8> {
     w.0
 }
 
-struct Reader<'a> {
-    bytes: &'a [u8],
-    at: usize,
+/// [`checksum`] of bytes given in pieces of any length: the same value as over their
+/// concatenation.
+#[derive(Debug, Clone)]
+struct StreamingChecksum {
+    h: u64,
+    pending: [u8; 8],
+    n_pending: usize,
 }
 
-impl Reader<'_> {
-    fn take(&mut self, n: usize) -> Option<&[u8]> {
-        let end = self.at.checked_add(n)?;
-        let s = self.bytes.get(self.at..end)?;
-        self.at = end;
-        Some(s)
+impl StreamingChecksum {
+    const PRIME: u64 = 0x0100_0000_01b3;
+
+    fn new() -> Self {
+        Self {
+            h: 0xcbf2_9ce4_8422_2325,
+            pending: [0; 8],
+            n_pending: 0,
+        }
     }
+
+    fn update(&mut self, mut bytes: &[u8]) {
+        if self.n_pending > 0 {
+            let n = (8 - self.n_pending).min(bytes.len());
+            self.pending[self.n_pending..self.n_pending + n].copy_from_slice(&bytes[..n]);
+            self.n_pending += n;
+            bytes = &bytes[n..];
+            if self.n_pending < 8 {
+                return;
+            }
+            self.h = (self.h ^ u64::from_le_bytes(self.pending)).wrapping_mul(Self::PRIME);
+            self.n_pending = 0;
+        }
+        let mut words = bytes.chunks_exact(8);
+        self.h = words.by_ref().fold(self.h, |h, w| {
+            let word = u64::from_le_bytes([w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]]);
+            (h ^ word).wrapping_mul(Self::PRIME)
+        });
+        let rest = words.remainder();
+        self.pending[..rest.len()].copy_from_slice(rest);
+        self.n_pending = rest.len();
+    }
+
+    fn finish(&self) -> u64 {
+        self.pending[..self.n_pending]
+            .iter()
+            .fold(self.h, |h, b| (h ^ u64::from(*b)).wrapping_mul(Self::PRIME))
+    }
+}
+
+/// An entry read in order, each array straight into its final vector (a map's table is
+/// ≈ 300 MB: no copy of the file in memory), every byte but the last 8 summed on the way.
+struct Reader {
+    file: std::io::BufReader<std::fs::File>,
+    /// Bytes of the body (the file without its checksum) not yet read.
+    left: u64,
+    sum: StreamingChecksum,
+}
+
+impl Reader {
+    fn open(path: &Path) -> Option<Self> {
+        let file = std::fs::File::open(path).ok()?;
+        let len = file.metadata().ok()?.len();
+        Some(Self {
+            file: std::io::BufReader::with_capacity(1 << 16, file),
+            left: len.checked_sub(8)?,
+            sum: StreamingChecksum::new(),
+        })
+    }
+
+    fn fill(&mut self, buf: &mut [u8]) -> Option<()> {
+        use std::io::Read;
+        self.left = self.left.checked_sub(buf.len() as u64)?;
+        self.file.read_exact(buf).ok()?;
+        self.sum.update(buf);
+        Some(())
+    }
+
+    fn take(&mut self, n: usize) -> Option<Vec<u8>> {
+        if n as u64 > self.left {
+            return None;
+        }
+        let mut v = vec![0; n];
+        self.fill(&mut v)?;
+        Some(v)
+    }
+
     fn u64(&mut self) -> Option<u64> {
-        Some(u64::from_le_bytes(self.take(8)?.try_into().ok()?))
+        let mut b = [0; 8];
+        self.fill(&mut b)?;
+        Some(u64::from_le_bytes(b))
     }
-    fn raw_f64s(&mut self) -> Option<&[u8]> {
+
+    /// The trailing checksum (not itself summed); nothing may follow it.
+    fn u64_checksum(&mut self) -> Option<u64> {
+        use std::io::Read;
+        let mut b = [0; 8];
+        self.file.read_exact(&mut b).ok()?;
+        let mut rest = [0; 1];
+        if self.file.read(&mut rest).ok()? != 0 {
+            return None;
+        }
+        Some(u64::from_le_bytes(b))
+    }
+
+    /// The length prefix of an array of `f64`, as a count of `group`s, checked against what
+    /// is left of the file before anything is allocated.
+    fn length(&mut self, group: usize) -> Option<usize> {
         let n = usize::try_from(self.u64()?).ok()?;
-        self.take(n.checked_mul(8)?)
+        if n % group != 0 || (n as u64).checked_mul(8)? > self.left {
+            return None;
+        }
+        Some(n / group)
     }
+
     fn f64s(&mut self) -> Option<Vec<f64>> {
-        Some(self.raw_f64s()?.chunks_exact(8).map(f64_of).collect())
+        let n = self.length(1)?;
+        let mut v = vec![0.0_f64; n];
+        self.values_into(&mut v)?;
+        Some(v)
     }
+
     /// Counts stored as `f64` (exact below 2⁵³).
     fn counts(&mut self) -> Option<Vec<usize>> {
         self.f64s()?
@@ -268,38 +367,33 @@ impl Reader<'_> {
             .map(|v| (v >= 0.0 && v.fract() == 0.0 && v < 9.0e15).then_some(v as usize))
             .collect()
     }
-    /// Complex values in groups of `N`: one pass over the bytes, no intermediate vectors (the
-    /// table is ≈ 30 MB).
-    fn complex_arrays<const N: usize>(&mut self) -> Option<Vec<[Complex64; N]>> {
-        let raw = self.raw_f64s()?;
-        if raw.len() % (16 * N) != 0 {
-            return None;
-        }
-        Some(
-            raw.chunks_exact(16 * N)
-                .map(|c| {
-                    std::array::from_fn(|i| {
-                        Complex64::new(f64_of(&c[16 * i..16 * i + 8]), f64_of(&c[16 * i + 8..]))
-                    })
-                })
-                .collect(),
-        )
-    }
-}
 
-fn f64_of(b: &[u8]) -> f64 {
-    f64::from_le_bytes([b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]])
+    /// Complex values in groups of `N`, read into the vector's own memory.
+    fn complex_arrays<const N: usize>(&mut self) -> Option<Vec<[Complex64; N]>> {
+        let n = self.length(2 * N)?;
+        let mut v = vec![[Complex64::new(0.0, 0.0); N]; n];
+        self.values_into(&mut v)?;
+        Some(v)
+    }
+
+    /// Little-endian `f64` values into `values` (plain `f64`s underneath: `[Complex64; N]` is
+    /// `2N` of them).
+    fn values_into<T: bytemuck::Pod>(&mut self, values: &mut [T]) -> Option<()> {
+        let bytes: &mut [u8] = bytemuck::cast_slice_mut(values);
+        self.fill(bytes)?;
+        if cfg!(target_endian = "big") {
+            for w in bytes.chunks_exact_mut(8) {
+                w.reverse();
+            }
+        }
+        Some(())
+    }
 }
 
 /// The entry at `path` if it is intact and for `key`, with the request's receivers,
 /// frequencies, `x_S` and grid parameters but its own `k_y` step.
 fn read_entry(path: &Path, key: &SiteKey, request: &TransferRequest) -> Option<TransferFunctions> {
-    let bytes = std::fs::read(path).ok()?;
-    let (body, sum) = bytes.split_at(bytes.len().checked_sub(8)?);
-    if checksum(body) != u64::from_le_bytes(sum.try_into().ok()?) {
-        return None;
-    }
-    let mut r = Reader { bytes: body, at: 0 };
+    let mut r = Reader::open(path)?;
     if r.take(8)? != FORMAT {
         return None;
     }
@@ -322,7 +416,7 @@ fn read_entry(path: &Path, key: &SiteKey, request: &TransferRequest) -> Option<T
         .iter()
         .map(|m| nalgebra::Matrix2::from_column_slice(m))
         .collect();
-    if r.at != body.len() {
+    if r.left != 0 || r.sum.finish() != r.u64_checksum()? {
         return None;
     }
     let tf = TransferFunctions {

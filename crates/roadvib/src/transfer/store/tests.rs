@@ -135,7 +135,45 @@ fn round_trip_and_corruption_are_detected() {
     let bytes = std::fs::read(&path).unwrap();
     std::fs::write(&path, &bytes[..bytes.len() - 20]).unwrap();
     assert_eq!(store.load(&req), None, "truncated");
+    // A flipped bit among the values (caught by the checksum alone), a byte appended, and a
+    // length prefix claiming more than the file holds (refused before allocating).
+    let mut flipped = bytes.clone();
+    let at = bytes.len() - 200;
+    flipped[at] ^= 0x10;
+    std::fs::write(&path, &flipped).unwrap();
+    assert_eq!(store.load(&req), None, "flipped value");
+    let mut longer = bytes.clone();
+    longer.push(0);
+    std::fs::write(&path, &longer).unwrap();
+    assert_eq!(store.load(&req), None, "appended byte");
+    let mut huge = bytes.clone();
+    let prefix = 8 + 8 + key.as_bytes().len();
+    huge[prefix..prefix + 8].copy_from_slice(&(1_u64 << 60).to_le_bytes());
+    std::fs::write(&path, &huge).unwrap();
+    assert_eq!(store.load(&req), None, "length prefix beyond the file");
+    std::fs::write(&path, &bytes).unwrap();
+    assert_eq!(store.load(&req), Some(t.clone()), "intact again");
     std::fs::remove_dir_all(store.dir()).unwrap();
+}
+
+/// The checksum of bytes read in pieces of any length equals that of the whole.
+#[test]
+fn the_streaming_checksum_equals_the_whole_one() {
+    let bytes: Vec<u8> = (0..1000_u32)
+        .map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8)
+        .collect();
+    for pieces in [&[1000][..], &[0, 3, 5, 8, 13, 971], &[7; 142], &[9, 1, 990]] {
+        let mut sum = StreamingChecksum::new();
+        let mut at = 0;
+        for &n in pieces {
+            let n = n.min(bytes.len() - at);
+            sum.update(&bytes[at..at + n]);
+            at += n;
+        }
+        sum.update(&bytes[at..]);
+        assert_eq!(sum.finish(), checksum(&bytes), "pieces {pieces:?}");
+    }
+    assert_ne!(checksum(&bytes[..999]), checksum(&bytes));
 }
 
 /// An entry of another format at the entry's own path (the previous format's magic, or a

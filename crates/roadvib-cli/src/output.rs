@@ -75,22 +75,23 @@ pub fn write_csv_with_integers(
     rows: impl Iterator<Item = Vec<f64>>,
 ) -> Result<()> {
     let integer: Vec<bool> = header.iter().map(|h| integer_columns.contains(h)).collect();
-    let format_row = |row: &[f64]| -> String {
-        use std::fmt::Write as _;
-        let mut line = String::with_capacity(row.len() * 17);
-        for (i, v) in row.iter().enumerate() {
-            if i > 0 {
-                line.push(',');
+    let format_rows = |rows: &[Vec<f64>]| -> Vec<u8> {
+        use std::io::Write as _;
+        let mut text = Vec::with_capacity(rows.iter().map(|r| r.len() * 17).sum());
+        for row in rows {
+            for (i, &v) in row.iter().enumerate() {
+                if i > 0 {
+                    text.push(b',');
+                }
+                if integer.get(i).copied().unwrap_or(false) && v.fract() == 0.0 {
+                    write!(text, "{v:.0}").expect("writing into a Vec cannot fail");
+                } else {
+                    roadvib::files::scientific::push_sci9(&mut text, v);
+                }
             }
-            if integer.get(i).copied().unwrap_or(false) && v.fract() == 0.0 {
-                write!(line, "{v:.0}")
-            } else {
-                write!(line, "{v:.9e}")
-            }
-            .expect("formatting into a String cannot fail");
+            text.push(b'\n');
         }
-        line.push('\n');
-        line
+        text
     };
     write_atomic(path, |out| {
         for line in comments {
@@ -105,9 +106,12 @@ pub fn write_csv_with_integers(
             if chunk.is_empty() {
                 break;
             }
-            let lines: Vec<String> = chunk.par_iter().map(|row| format_row(row)).collect();
-            for line in lines {
-                out.write_all(line.as_bytes())?;
+            let pieces: Vec<Vec<u8>> = chunk
+                .par_chunks(CSV_ROWS_PER_CHUNK.div_ceil(16))
+                .map(format_rows)
+                .collect();
+            for piece in pieces {
+                out.write_all(&piece)?;
             }
         }
         Ok(())

@@ -3,6 +3,8 @@
 //! removed when writing fails. A rename within one folder is atomic on POSIX file systems, so
 //! a reader sees the old file or the new one, never a part.
 
+pub mod scientific;
+
 use std::fs;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};

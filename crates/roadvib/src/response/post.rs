@@ -107,12 +107,20 @@ pub fn component_results(
 /// Post-processes the velocity records `[v_x, v_y, v_z]` of every receiver (all on one grid)
 /// with the bands of [`band_range`].
 pub fn post_process(velocity: &[[Signal; 3]]) -> Result<PostProcessed, ResponseError> {
+    use rayon::prelude::*;
     let band_range = velocity.first().and_then(|v| band_range(v[0].grid));
+    // Receivers in parallel (a map has hundreds); the first failing one in order is reported.
+    let receivers = velocity
+        .par_iter()
+        .map(|v| {
+            let [x, y, z] = [&v[0], &v[1], &v[2]].map(|s| component_results(s, band_range));
+            Ok([x?, y?, z?])
+        })
+        .collect::<Vec<Result<_, ResponseError>>>()
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()?;
     let mut warnings = Vec::new();
-    let mut receivers = Vec::with_capacity(velocity.len());
-    for (r, v) in velocity.iter().enumerate() {
-        let [x, y, z] = [&v[0], &v[1], &v[2]].map(|s| component_results(s, band_range));
-        let results = [x?, y?, z?];
+    for (r, results) in receivers.iter().enumerate() {
         for (c, component) in results.iter().zip(Component::ALL) {
             if let Some(b) = &c.bands {
                 warnings.extend(b.warnings.iter().map(|w| RecordBandWarning {
@@ -122,7 +130,6 @@ pub fn post_process(velocity: &[[Signal; 3]]) -> Result<PostProcessed, ResponseE
                 }));
             }
         }
-        receivers.push(results);
     }
     Ok(PostProcessed {
         receivers,

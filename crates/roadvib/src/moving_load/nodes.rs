@@ -140,29 +140,9 @@ pub fn moving_load_response_on_nodes(
                         sources.im[i_q * n_groups + g] = source.im;
                     }
                 }
-                // |h̃| at the table's last node against its largest over the nodes in range,
-                // where the table ends before the loads' band does (the parity does not change
-                // |h̃|).
-                let mut edge_ratio: f64 = 0.0;
-                if truncated {
-                    for &column in &layout.columns {
-                        let (mut peak, mut edge): (f64, f64) = (0.0, 0.0);
-                        for q in q_lo..=q_hi {
-                            let node = block[q.unsigned_abs() as usize * n_columns + column];
-                            let size = node.iter().map(|c| c.norm_sqr()).sum::<f64>();
-                            peak = peak.max(size);
-                            if q.abs() == n_ky - 1 {
-                                edge = edge.max(size);
-                            }
-                        }
-                        if peak > 0.0 {
-                            edge_ratio = edge_ratio.max((edge / peak).sqrt());
-                        }
-                    }
-                }
                 // Each receiver sums its nodes in ascending q with the operations of
                 // `Complex64`'s `*` and `+=`, as one receiver at a time would (the same bits).
-                sum_nodes(
+                let edge_ratio = sum_nodes(
                     &mut out,
                     h_column,
                     block,
@@ -171,6 +151,7 @@ pub fn moving_load_response_on_nodes(
                     n_groups,
                     &layout,
                     q_lo..=q_hi,
+                    truncated.then_some((n_ky - 1) as u64),
                 );
                 (out, edge_ratio)
             },
@@ -195,6 +176,10 @@ const LANES: usize = 4;
 /// time with the sums in registers. Compiled for AVX2 as well as the baseline and chosen at run
 /// time: the same operations in the same order (no fused multiply–add), so the same bits on
 /// every machine, twice the width where the CPU has it.
+///
+/// With `edge_node` (the table's last node, where the table ends before the loads' band
+/// does), returns the largest over the columns of |h̃| there against its largest over the
+/// nodes in range (the parity does not change |h̃|); else 0.
 #[multiversion::multiversion(targets("x86_64+avx+avx2", "x86_64+avx"))]
 #[allow(clippy::too_many_arguments)]
 fn sum_nodes(
@@ -206,7 +191,9 @@ fn sum_nodes(
     n_groups: usize,
     layout: &ColumnLayout,
     nodes: std::ops::RangeInclusive<i64>,
-) {
+    edge_node: Option<u64>,
+) -> f64 {
+    let mut edge_ratio: f64 = 0.0;
     for (i_c, &column) in layout.columns.iter().enumerate() {
         h_column.clear();
         h_column.extend(nodes.clone().map(|q| {
@@ -217,6 +204,19 @@ fn sum_nodes(
                 node
             }
         }));
+        if let Some(edge_node) = edge_node {
+            let (mut peak, mut edge): (f64, f64) = (0.0, 0.0);
+            for (q, h) in nodes.clone().zip(h_column.iter()) {
+                let size = h.iter().map(|c| c.norm_sqr()).sum::<f64>();
+                peak = peak.max(size);
+                if q.unsigned_abs() == edge_node {
+                    edge = edge.max(size);
+                }
+            }
+            if peak > 0.0 {
+                edge_ratio = edge_ratio.max((edge / peak).sqrt());
+            }
+        }
         let receivers = &layout.receiver_of_slot[layout.slots[i_c].clone()];
         let groups = &layout.group_of_slot[layout.slots[i_c].clone()];
         match layout.first_group[i_c] {
@@ -241,6 +241,7 @@ fn sum_nodes(
             }
         }
     }
+    edge_ratio
 }
 
 /// `Σ_q source(q, g + l) h(q)` for the `L` consecutive groups `g, g + 1, …`, in ascending `q`

@@ -2,7 +2,9 @@
 //! passage and shared by every standard ([`PassageAnalysis`]).
 
 use super::weighting::{weight_velocity_spectrum, Weighting};
+use super::{AssessmentRequest, Standard};
 use crate::fourier::{forward_real, inverse_real, Signal, Spectrum};
+use crate::geometry::Component;
 use crate::prediction::PPV_OVERSAMPLING;
 use crate::response::{
     kb_weighting, ppv, running_rms, PeakRefinement, PpvSummary, ResponseError, ThirdOctaveBand,
@@ -26,7 +28,9 @@ pub struct PassageAnalysis {
     pub ppv: PpvSummary,
     /// Frequency of the largest amplitude-spectrum value (DC excluded) per component \[Hz\].
     pub dominant_frequency_hz: [f64; 3],
-    /// `KB_F,max` per component \[m/s\]: KB weighting, running RMS with τ = 0.125 s.
+    /// `KB_F,max` per component \[m/s\]: KB weighting, running RMS with τ = 0.125 s. (This and
+    /// the next quantities are NaN when analysed for a request that does not read them,
+    /// [`Needs`].)
     pub kb_f_max_m_s: [f64; 3],
     /// Maximum of the `W_m`-velocity-weighted running RMS, τ = 1 s, per component \[m/s\].
     pub wm_v_max_m_s: [f64; 3],
@@ -71,40 +75,100 @@ fn band_pass(spectrum: &Spectrum, band: &ThirdOctaveBand) -> Spectrum {
     Spectrum { grid, values }
 }
 
+/// What an analysis computes beyond the PPV and the dominant frequencies: the quantities the
+/// requested standards read (a map assesses hundreds of points, and each weighted quantity is
+/// a transform and a running RMS per component).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Needs {
+    /// [`PassageAnalysis::kb_f_max_m_s`] (DIN 4150-2, SBR B).
+    pub kb_f: bool,
+    /// [`PassageAnalysis::wm_v_max_m_s`] (NS 8176).
+    pub wm_v: bool,
+    /// [`PassageAnalysis::rms_slow_max_m_s`] (FTA).
+    pub rms_slow: bool,
+    /// [`PassageAnalysis::bands`] (FTA's detailed criterion).
+    pub bands: bool,
+    /// [`PassageAnalysis::vdv_m_s175`] (BS 6472).
+    pub vdv: bool,
+}
+
+impl Needs {
+    /// Every quantity.
+    pub const ALL: Self = Self {
+        kb_f: true,
+        wm_v: true,
+        rms_slow: true,
+        bands: true,
+        vdv: true,
+    };
+
+    /// What the standards of `request` read (DIN 4150-3 and SBR A the PPV and dominant
+    /// frequencies only, which every analysis has).
+    pub fn of(request: &AssessmentRequest) -> Self {
+        let wants = |s: Standard| request.standards.contains(&s);
+        Self {
+            kb_f: wants(Standard::Din4150_2) || wants(Standard::SbrB),
+            wm_v: wants(Standard::Ns8176),
+            rms_slow: wants(Standard::Fta),
+            bands: wants(Standard::Fta) && request.fta_detailed_criterion.is_some(),
+            vdv: wants(Standard::Bs6472),
+        }
+    }
+}
+
 impl PassageAnalysis {
-    /// Analyse `[v_x, v_y, v_z]` \[m/s\].
+    /// Analyse `[v_x, v_y, v_z]` \[m/s\]: every quantity.
     ///
     /// Errors when the grids differ, a buffer does not match its grid or a sample is not finite.
     pub fn new(velocity: &[Signal; 3]) -> Result<Self, ResponseError> {
-        Self::analyse(velocity, true)
+        Self::analyse(velocity, None, Needs::ALL)
     }
 
-    /// [`Self::new`], with the one-third-octave [`Self::bands`] only when `with_bands`: their
-    /// twenty-odd filtered records per component are most of the analysis, and only FTA's
-    /// detailed assessment reads them (a map assesses hundreds of points).
-    pub fn analyse(velocity: &[Signal; 3], with_bands: bool) -> Result<Self, ResponseError> {
+    /// [`Self::new`] for the quantities in `needs` (the others NaN, [`Self::bands`] empty),
+    /// with the PPV `known_ppv` when it is already known — [`ppv`] of the same record with
+    /// [`PPV_OVERSAMPLING`], as a prediction's [`crate::Prediction::ppv`] — instead of
+    /// computing it again.
+    pub fn analyse(
+        velocity: &[Signal; 3],
+        known_ppv: Option<&PpvSummary>,
+        needs: Needs,
+    ) -> Result<Self, ResponseError> {
         let [x, y, z] = velocity;
-        let ppv = ppv(
-            x,
-            y,
-            z,
-            PeakRefinement::Oversampled {
-                factor: PPV_OVERSAMPLING,
-            },
-        )?;
+        let ppv = match known_ppv {
+            Some(p) => {
+                for (component, signal) in [(Component::Y, y), (Component::Z, z)] {
+                    if signal.grid != x.grid {
+                        return Err(ResponseError::GridMismatch {
+                            component,
+                            expected: x.grid,
+                            actual: signal.grid,
+                        });
+                    }
+                }
+                p.clone()
+            }
+            None => ppv(
+                x,
+                y,
+                z,
+                PeakRefinement::Oversampled {
+                    factor: PPV_OVERSAMPLING,
+                },
+            )?,
+        };
         let grid = x.grid;
         let bands: Vec<ThirdOctaveBand> = (LOWEST_BAND_INDEX..=HIGHEST_BAND_INDEX)
             .map(ThirdOctaveBand::new)
-            .filter(|b| with_bands && b.centre_hz < grid.f_max_hz())
+            .filter(|b| needs.bands && b.centre_hz < grid.f_max_hz())
             .collect();
         let mut out = Self {
             ppv,
             dominant_frequency_hz: [0.0; 3],
-            kb_f_max_m_s: [0.0; 3],
-            wm_v_max_m_s: [0.0; 3],
-            rms_slow_max_m_s: [0.0; 3],
+            kb_f_max_m_s: [f64::NAN; 3],
+            wm_v_max_m_s: [f64::NAN; 3],
+            rms_slow_max_m_s: [f64::NAN; 3],
             bands: bands.iter().map(|b| (*b, [0.0; 3])).collect(),
-            vdv_m_s175: [0.0; 3],
+            vdv_m_s175: [f64::NAN; 3],
         };
         for (i, signal) in velocity.iter().enumerate() {
             let spectrum = forward_real(signal)?;
@@ -116,17 +180,28 @@ impl PassageAnalysis {
                 }
             }
             out.dominant_frequency_hz[i] = frequencies.get(best).copied().unwrap_or(0.0);
-            let kb = inverse_real(&kb_weighting(&spectrum)?)?;
-            out.kb_f_max_m_s[i] = running_rms(&kb, TAU_FAST_S)?.max_m_s;
-            out.wm_v_max_m_s[i] =
-                running_rms(&weighted(&spectrum, Weighting::WmVelocity)?, TAU_SLOW_S)?.max_m_s;
-            out.rms_slow_max_m_s[i] = running_rms(signal, TAU_SLOW_S)?.max_m_s;
+            // The unweighted running RMS checks every sample is finite, whether or not its
+            // value is read.
+            let rms_slow = running_rms(signal, TAU_SLOW_S)?.max_m_s;
+            if needs.rms_slow {
+                out.rms_slow_max_m_s[i] = rms_slow;
+            }
+            if needs.kb_f {
+                let kb = inverse_real(&kb_weighting(&spectrum)?)?;
+                out.kb_f_max_m_s[i] = running_rms(&kb, TAU_FAST_S)?.max_m_s;
+            }
+            if needs.wm_v {
+                out.wm_v_max_m_s[i] =
+                    running_rms(&weighted(&spectrum, Weighting::WmVelocity)?, TAU_SLOW_S)?.max_m_s;
+            }
             for (band, values) in out.bands.iter_mut() {
                 let filtered = inverse_real(&band_pass(&spectrum, band))?;
                 values[i] = running_rms(&filtered, TAU_SLOW_S)?.max_m_s;
             }
-            let dose_weighting = if i == 2 { Weighting::Wb } else { Weighting::Wd };
-            out.vdv_m_s175[i] = vibration_dose_value(&weighted(&spectrum, dose_weighting)?);
+            if needs.vdv {
+                let dose_weighting = if i == 2 { Weighting::Wb } else { Weighting::Wd };
+                out.vdv_m_s175[i] = vibration_dose_value(&weighted(&spectrum, dose_weighting)?);
+            }
         }
         Ok(out)
     }
@@ -208,7 +283,15 @@ mod tests {
 
         // Without the bands every other quantity is the same to the bit; the 8 Hz tone's
         // energy is in the 8 Hz band (RMS a/√2 once the 1 s running RMS has settled).
-        let without = PassageAnalysis::analyse(&[zero.clone(), zero, tone], false).unwrap();
+        let without = PassageAnalysis::analyse(
+            &[zero.clone(), zero, tone],
+            None,
+            Needs {
+                bands: false,
+                ..Needs::ALL
+            },
+        )
+        .unwrap();
         assert!(without.bands.is_empty());
         let band_8 = analysis
             .bands

@@ -57,7 +57,7 @@ pub mod weighting;
 
 pub mod analysis;
 
-pub use analysis::PassageAnalysis;
+pub use analysis::{Needs, PassageAnalysis};
 pub use raw::{
     AreaClass, BuildingCategory, BuildingFunction, Duration, FtaDetailedCriterion, LandUse,
     Ns8176Class, Period, RawAssessment, SbrVibrationType, Standard,
@@ -289,6 +289,10 @@ pub struct PassageRecord {
     /// Occurrences per period; `None` takes the request's counts when the receiver has this
     /// passage only.
     pub counts: Option<PassageCounts>,
+    /// The PPV of `velocity` when it is already known (a prediction's, computed as the
+    /// analysis would: [`crate::response::ppv`] with [`crate::prediction::PPV_OVERSAMPLING`]);
+    /// `None`: computed by the assessment.
+    pub ppv: Option<crate::response::PpvSummary>,
 }
 
 /// The passages recorded or predicted at one receiver.
@@ -308,6 +312,7 @@ impl ReceiverRecord {
             passages: vec![PassageRecord {
                 velocity,
                 counts: None,
+                ppv: None,
             }],
         }
     }
@@ -538,7 +543,9 @@ pub fn assess(
     let results: Vec<Result<ReceiverAssessment, AssessError>> = records
         .par_iter()
         .enumerate()
-        .map(|(receiver, record)| assess_receiver(request, receiver, record))
+        .map(|(receiver, record)| {
+            assess_receiver(request, receiver, record, analysis::Needs::of(request))
+        })
         .collect();
     results.into_iter().collect()
 }
@@ -560,22 +567,22 @@ fn receiver_context<'a>(
     request: &'a AssessmentRequest,
     receiver: usize,
     record: &ReceiverRecord,
+    needs: analysis::Needs,
 ) -> Result<ReceiverContext<'a>, AssessError> {
     if record.passages.is_empty() {
         return Err(AssessError::NoPassages { receiver });
     }
     let single = record.passages.len() == 1;
-    let with_bands =
-        request.standards.contains(&Standard::Fta) && request.fta_detailed_criterion.is_some();
     let mut passages = Vec::with_capacity(record.passages.len());
     for (passage, p) in record.passages.iter().enumerate() {
-        let analysis = PassageAnalysis::analyse(&p.velocity, with_bands).map_err(|source| {
-            AssessError::Record {
-                receiver,
-                passage,
-                source,
-            }
-        })?;
+        let analysis =
+            PassageAnalysis::analyse(&p.velocity, p.ppv.as_ref(), needs).map_err(|source| {
+                AssessError::Record {
+                    receiver,
+                    passage,
+                    source,
+                }
+            })?;
         let counts = match p.counts {
             Some(c) => Some(c),
             None if single => Some(request.passages),
@@ -586,12 +593,15 @@ fn receiver_context<'a>(
     Ok(ReceiverContext { request, passages })
 }
 
+/// The verdicts of `request`'s standards on one receiver, its passages analysed for `needs`
+/// (at least [`analysis::Needs::of`] the request).
 fn assess_receiver(
     request: &AssessmentRequest,
     receiver: usize,
     record: &ReceiverRecord,
+    needs: analysis::Needs,
 ) -> Result<ReceiverAssessment, AssessError> {
-    let context = receiver_context(request, receiver, record)?;
+    let context = receiver_context(request, receiver, record, needs)?;
     let mut results = Vec::new();
     for standard in &request.standards {
         let first = results.len();
@@ -762,7 +772,7 @@ pub(crate) mod tests_common {
         request: &'a AssessmentRequest,
         record: &ReceiverRecord,
     ) -> ReceiverContext<'a> {
-        receiver_context(request, 0, record).unwrap()
+        receiver_context(request, 0, record, analysis::Needs::of(request)).unwrap()
     }
 }
 
@@ -789,6 +799,52 @@ passages_night = 60
         )
         .unwrap();
         AssessmentRequest::try_from(raw).unwrap()
+    }
+
+    /// Exact property: each standard alone, and all together, give the same results when the
+    /// passages are analysed for what the request reads ([`analysis::Needs::of`]) as for every
+    /// quantity, and with the PPV given (as a prediction gives it) as with it computed: a
+    /// standard reading a quantity its needs leave out would see NaN and differ. Records with
+    /// the burst on each component, at 8 and 40 Hz.
+    #[test]
+    fn analysing_only_what_the_standards_read_changes_no_result() {
+        let full = full_request();
+        let mut requests: Vec<AssessmentRequest> = full
+            .standards
+            .iter()
+            .map(|&s| AssessmentRequest {
+                standards: vec![s],
+                ..full.clone()
+            })
+            .collect();
+        requests.push(full.clone());
+        let mut without_detail = full.clone();
+        without_detail.fta_detailed_criterion = None;
+        requests.push(without_detail);
+        for (component, f_hz) in [(0, 8.0), (1, 40.0), (2, 8.0), (2, 40.0)] {
+            let record = tests_common::burst_record(2e-3, f_hz, component);
+            let velocity = &record.passages[0].velocity;
+            let ppv = crate::response::ppv(
+                &velocity[0],
+                &velocity[1],
+                &velocity[2],
+                crate::response::PeakRefinement::Oversampled {
+                    factor: crate::prediction::PPV_OVERSAMPLING,
+                },
+            )
+            .unwrap();
+            let mut with_ppv = record.clone();
+            with_ppv.passages[0].ppv = Some(ppv);
+            for request in &requests {
+                let needs = analysis::Needs::of(request);
+                let all = assess_receiver(request, 0, &record, analysis::Needs::ALL).unwrap();
+                let some = assess_receiver(request, 0, &record, needs).unwrap();
+                let given = assess_receiver(request, 0, &with_ppv, needs).unwrap();
+                assert_eq!(some, all, "{:?}, needs {needs:?}", request.standards);
+                assert_eq!(given, all, "{:?}, PPV given", request.standards);
+            }
+        }
+        assert_ne!(analysis::Needs::of(&requests[0]), analysis::Needs::ALL);
     }
 
     /// All seven standards on one record serialise to the contract: the receiver keys,

@@ -19,7 +19,12 @@ pub fn records_of_prediction(prediction: &Prediction) -> Vec<ReceiverRecord> {
         .receivers
         .iter()
         .zip(&prediction.velocity)
-        .map(|(r, v)| ReceiverRecord::single(*r, v.clone()))
+        .zip(&prediction.ppv)
+        .map(|((r, v), ppv)| {
+            let mut record = ReceiverRecord::single(*r, v.clone());
+            record.passages[0].ppv = Some(ppv.clone());
+            record
+        })
         .collect()
 }
 

@@ -706,7 +706,11 @@ fn node_route_serves_other_speeds_than_the_tables() {
 fn receivers_sharing_a_column_get_the_bits_of_a_receiver_alone() {
     let grid = TimeGrid::new(256, 0.01, -1.0).unwrap();
     let speed = 14.0;
-    let wave = site(0.5, vec![receiver(8.0, 0.0, 0.0), receiver(24.0, 0.0, 1.0)], &grid);
+    let wave = site(
+        0.5,
+        vec![receiver(8.0, 0.0, 0.0), receiver(24.0, 0.0, 1.0)],
+        &grid,
+    );
     let table = site_table_of(&wave, grid, 2.0 * PI * grid.df_hz() / speed);
     let axles = [
         AxleLoad {

@@ -145,7 +145,7 @@ impl PassageAnalysis {
                         });
                     }
                 }
-                p.clone()
+                *p
             }
             None => ppv(
                 x,

@@ -22,7 +22,7 @@ pub fn records_of_prediction(prediction: &Prediction) -> Vec<ReceiverRecord> {
         .zip(&prediction.ppv)
         .map(|((r, v), ppv)| {
             let mut record = ReceiverRecord::single(*r, v.clone());
-            record.passages[0].ppv = Some(ppv.clone());
+            record.passages[0].ppv = Some(*ppv);
             record
         })
         .collect()

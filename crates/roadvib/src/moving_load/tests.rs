@@ -737,11 +737,8 @@ fn receivers_sharing_a_column_get_the_bits_of_a_receiver_alone() {
         for (r, u) in receivers.iter().zip(&together.displacement) {
             let one = SiteTransfer::with_receivers(&table, grid, C_M_S, &[*r]).unwrap();
             let alone = moving_load_response_on_nodes(&one, &axles, speed).unwrap();
-            for c in 0..3 {
-                assert!(
-                    u[c].values == alone.displacement[0][c].values,
-                    "receiver {r:?}, component {c}"
-                );
+            for (c, (a, b)) in u.iter().zip(&alone.displacement[0]).enumerate() {
+                assert!(a.values == b.values, "receiver {r:?}, component {c}");
             }
         }
     }

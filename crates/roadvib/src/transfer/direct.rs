@@ -276,7 +276,7 @@ pub(crate) fn direct_frequency(
     let mut kk_s_at_ky0 = nalgebra::Matrix2::zeros();
     let mut kk_s = Vec::with_capacity(ky.len());
     let mut n_nodes_max = 0;
-    let mut cos_d = vec![0.0; n];
+    let mut cos_d = vec![[0.0; COSINE_LANES]; n];
     let mut t_plus = Vec::with_capacity(n / 2);
     let mut t_minus = Vec::with_capacity(n / 2);
     let mut h = Vec::new();
@@ -337,19 +337,7 @@ pub(crate) fn direct_frequency(
             *f = rules.integrate(&sub, c - 0.5 * delta, c + 0.5 * delta, delta)[2];
         }
         for (g, r) in surface_grids.iter().zip(&surface_rem) {
-            for (m, rz) in (g.m0..=g.m1).zip(&r.z) {
-                let c1 = (m as f64 * g.h * delta).cos();
-                cos_d[0] = 1.0;
-                if n > 1 {
-                    cos_d[1] = c1;
-                }
-                for d in 2..n {
-                    cos_d[d] = 2.0 * c1 * cos_d[d - 1] - cos_d[d - 2];
-                }
-                for d in 0..n {
-                    flex[d] += rz * cos_d[d];
-                }
-            }
+            add_cosine_sums(flex, &mut cos_d, g, &r.z, delta);
         }
         let kk_r = road_impedance(setup.road, k_y, omega);
         bem.solve_flexibility(&kk_r, setup.x_source_m, k_y, omega)?;
@@ -477,6 +465,56 @@ struct Remainders {
     z: Vec<Complex64>,
     x: Vec<Complex64>,
     y: Vec<Complex64>,
+}
+
+/// Nodes of one sum whose cosine recurrences run side by side ([`add_cosine_sums`]).
+const COSINE_LANES: usize = 4;
+
+/// `flex[d] += Σ_m r_m cos(m h δ d)`, `d = 0 … n−1`, over the nodes `m` of `grid` in ascending
+/// order, `cos(dθ)` by the recurrence `cos(dθ) = 2 cos θ cos((d−1)θ) − cos((d−2)θ)`. The
+/// recurrence is a chain of dependent operations per node; [`COSINE_LANES`] nodes run theirs
+/// side by side (independent chains), and their terms are added to `flex[d]` in the order of
+/// `m` as one node at a time would: the same operations in the same order, the same bits.
+fn add_cosine_sums(
+    flex: &mut [Complex64],
+    cos_d: &mut [[f64; COSINE_LANES]],
+    grid: &SubGrid,
+    r_z: &[Complex64],
+    delta: f64,
+) {
+    let n = cos_d.len();
+    let mut chunks = r_z.chunks_exact(COSINE_LANES);
+    for (i, rz) in chunks.by_ref().enumerate() {
+        let m0 = grid.m0 + i * COSINE_LANES;
+        let c1: [f64; COSINE_LANES] =
+            std::array::from_fn(|l| ((m0 + l) as f64 * grid.h * delta).cos());
+        cos_d[0] = [1.0; COSINE_LANES];
+        if n > 1 {
+            cos_d[1] = c1;
+        }
+        for d in 2..n {
+            cos_d[d] = std::array::from_fn(|l| 2.0 * c1[l] * cos_d[d - 1][l] - cos_d[d - 2][l]);
+        }
+        for (f, c) in flex.iter_mut().zip(cos_d.iter()) {
+            for l in 0..COSINE_LANES {
+                *f += rz[l] * c[l];
+            }
+        }
+    }
+    let done = r_z.len() - chunks.remainder().len();
+    for (m, rz) in (grid.m0 + done..).zip(chunks.remainder()) {
+        let c1 = (m as f64 * grid.h * delta).cos();
+        cos_d[0][0] = 1.0;
+        if n > 1 {
+            cos_d[1][0] = c1;
+        }
+        for d in 2..n {
+            cos_d[d][0] = 2.0 * c1 * cos_d[d - 1][0] - cos_d[d - 2][0];
+        }
+        for (f, c) in flex.iter_mut().zip(cos_d.iter()) {
+            *f += rz * c[0];
+        }
+    }
 }
 
 /// Nodes `k_x = m h`, `m = m0 … m1`, of one trapezoidal sum, with the partition of unity of

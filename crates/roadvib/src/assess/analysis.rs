@@ -125,7 +125,7 @@ impl PassageAnalysis {
     }
 
     /// [`Self::new`] for the quantities in `needs` (the others NaN, [`Self::bands`] empty),
-    /// with the PPV `known_ppv` when it is already known — [`ppv`] of the same record with
+    /// with the PPV `known_ppv` when it is already known — [`ppv()`] of the same record with
     /// [`PPV_OVERSAMPLING`], as a prediction's [`crate::Prediction::ppv`] — instead of
     /// computing it again.
     pub fn analyse(

@@ -290,7 +290,7 @@ pub struct PassageRecord {
     /// passage only.
     pub counts: Option<PassageCounts>,
     /// The PPV of `velocity` when it is already known (a prediction's, computed as the
-    /// analysis would: [`crate::response::ppv`] with [`crate::prediction::PPV_OVERSAMPLING`]);
+    /// analysis would: [`crate::response::ppv()`] with [`crate::prediction::PPV_OVERSAMPLING`]);
     /// `None`: computed by the assessment.
     pub ppv: Option<crate::response::PpvSummary>,
 }

@@ -4,7 +4,6 @@
 use super::weighting::{weight_velocity_spectrum, Weighting};
 use super::{AssessmentRequest, Standard};
 use crate::fourier::{forward_real, inverse_real, Signal, Spectrum};
-use crate::geometry::Component;
 use crate::prediction::PPV_OVERSAMPLING;
 use crate::response::{
     kb_weighting, ppv, running_rms, PeakRefinement, PpvSummary, ResponseError, ThirdOctaveBand,
@@ -136,15 +135,7 @@ impl PassageAnalysis {
         let [x, y, z] = velocity;
         let ppv = match known_ppv {
             Some(p) => {
-                for (component, signal) in [(Component::Y, y), (Component::Z, z)] {
-                    if signal.grid != x.grid {
-                        return Err(ResponseError::GridMismatch {
-                            component,
-                            expected: x.grid,
-                            actual: signal.grid,
-                        });
-                    }
-                }
+                crate::response::ppv::check_same_grid(x, y, z)?;
                 *p
             }
             None => ppv(

@@ -258,8 +258,7 @@ fn lane_sums<const L: usize>(
     let mut im = [[0.0_f64; L]; 3];
     for (i_q, h) in h_column.iter().enumerate() {
         let at = i_q * n_groups + g;
-        let s_re: &[f64; L] = sources.re[at..at + L].try_into().expect("L sources");
-        let s_im: &[f64; L] = sources.im[at..at + L].try_into().expect("L sources");
+        let (s_re, s_im) = (&sources.re[at..at + L], &sources.im[at..at + L]);
         for c in 0..3 {
             let (h_re, h_im) = (h[c].re, h[c].im);
             for l in 0..L {

@@ -618,6 +618,20 @@ fn site_table_of(wave: &ScalarWave, grid: TimeGrid, dk: f64) -> crate::transfer:
     }
 }
 
+/// Two axles 4 m apart with Ricker-wavelet loads (8 Hz, 20 kN; 12 Hz, 10 kN, 0.3 s later).
+fn two_ricker_axles(grid: TimeGrid) -> [AxleLoad; 2] {
+    [
+        AxleLoad {
+            spectrum: spectrum_of(grid, |t| ricker(t, 0.0, 8.0, 2.0e4)),
+            y0_m: 0.0,
+        },
+        AxleLoad {
+            spectrum: spectrum_of(grid, |t| ricker(t, 0.3, 12.0, 1.0e4)),
+            y0_m: -4.0,
+        },
+    ]
+}
+
 /// Exact property: on a table whose step is the speed's `Δω / v`, every `Ω = ω − k_q v` of
 /// the node route is a record frequency, so eq. (2.43) on the nodes is eq. (2.44) on the
 /// emitted grid term by term; only rounding (the demodulation phases, ≈ 1e-15 × terms)
@@ -631,16 +645,7 @@ fn node_route_is_the_emitted_grid_route_at_the_tables_speed() {
     let dk = 2.0 * PI * grid.df_hz() / speed;
     let table = site_table_of(&wave, grid, dk);
     let st = SiteTransfer::new(&table, grid, C_M_S);
-    let axles = [
-        AxleLoad {
-            spectrum: spectrum_of(grid, |t| ricker(t, 0.0, 8.0, 2.0e4)),
-            y0_m: 0.0,
-        },
-        AxleLoad {
-            spectrum: spectrum_of(grid, |t| ricker(t, 0.3, 12.0, 1.0e4)),
-            y0_m: -4.0,
-        },
-    ];
+    let axles = two_ricker_axles(grid);
     let emitted = moving_load_response(&st, &axles, speed, &SynthesisParams::default()).unwrap();
     let nodes = moving_load_response_on_nodes(&st, &axles, speed).unwrap();
     for (a, b) in nodes.displacement.iter().zip(&emitted.displacement) {
@@ -712,16 +717,7 @@ fn receivers_sharing_a_column_get_the_bits_of_a_receiver_alone() {
         &grid,
     );
     let table = site_table_of(&wave, grid, 2.0 * PI * grid.df_hz() / speed);
-    let axles = [
-        AxleLoad {
-            spectrum: spectrum_of(grid, |t| ricker(t, 0.0, 8.0, 2.0e4)),
-            y0_m: 0.0,
-        },
-        AxleLoad {
-            spectrum: spectrum_of(grid, |t| ricker(t, 0.3, 12.0, 1.0e4)),
-            y0_m: -4.0,
-        },
-    ];
+    let axles = two_ricker_axles(grid);
     let lines: Vec<Receiver> = [(8.0, 0.0), (24.0, 1.0)]
         .iter()
         .flat_map(|&(x, d)| (0..11).map(move |j| receiver(x, -10.0 + 2.0 * j as f64, d)))

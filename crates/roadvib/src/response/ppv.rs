@@ -133,15 +133,7 @@ pub fn ppv(
     z: &Signal,
     refinement: PeakRefinement,
 ) -> Result<PpvSummary, ResponseError> {
-    for (component, signal) in [(Component::Y, y), (Component::Z, z)] {
-        if signal.grid != x.grid {
-            return Err(ResponseError::GridMismatch {
-                component,
-                expected: x.grid,
-                actual: signal.grid,
-            });
-        }
-    }
+    check_same_grid(x, y, z)?;
     for signal in [x, y, z] {
         check_signal(signal)?;
     }
@@ -311,6 +303,20 @@ fn peak_of_magnitude(grid: &TimeGrid, x: &[f64], y: &[f64], z: &[f64], refine: b
         velocity_m_s: value,
         time_s: time_of(grid, index as f64 + offset),
     }
+}
+
+/// Errors unless `y` and `z` are on `x`'s grid (naming the first that is not).
+pub(crate) fn check_same_grid(x: &Signal, y: &Signal, z: &Signal) -> Result<(), ResponseError> {
+    for (component, signal) in [(Component::Y, y), (Component::Z, z)] {
+        if signal.grid != x.grid {
+            return Err(ResponseError::GridMismatch {
+                component,
+                expected: x.grid,
+                actual: signal.grid,
+            });
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

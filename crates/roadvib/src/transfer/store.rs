@@ -69,15 +69,9 @@ pub fn default_dir() -> PathBuf {
 /// eight times fewer multiplications than byte-wise FNV-1a for a 30 MB table; any changed byte
 /// changes its word and so, but for a 2⁻⁶⁴ chance, the sum.
 pub fn checksum(bytes: &[u8]) -> u64 {
-    let mut words = bytes.chunks_exact(8);
-    let h = words.by_ref().fold(0xcbf2_9ce4_8422_2325_u64, |h, w| {
-        let word = u64::from_le_bytes([w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]]);
-        (h ^ word).wrapping_mul(0x0100_0000_01b3)
-    });
-    words
-        .remainder()
-        .iter()
-        .fold(h, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0100_0000_01b3))
+    let mut sum = StreamingChecksum::new();
+    sum.update(bytes);
+    sum.finish()
 }
 
 /// Where a table came from ([`SiteStore::transfer_functions`]).
@@ -240,7 +234,7 @@ fn encode(key: &SiteKey, tf: &TransferFunctions) -> Vec<u8> {
 }
 
 /// [`checksum`] of bytes given in pieces of any length: the same value as over their
-/// concatenation.
+/// concatenation (the test checks it against a byte-wise rendering of the definition).
 #[derive(Debug, Clone)]
 struct StreamingChecksum {
     h: u64,

@@ -156,7 +156,21 @@ fn round_trip_and_corruption_are_detected() {
     std::fs::remove_dir_all(store.dir()).unwrap();
 }
 
-/// The checksum of bytes read in pieces of any length equals that of the whole.
+/// FNV-1a over 8-byte little-endian words, then the remaining bytes: the definition of the
+/// entries' checksum, written out independently of [`StreamingChecksum`].
+fn checksum_by_definition(bytes: &[u8]) -> u64 {
+    const PRIME: u64 = 0x0100_0000_01b3;
+    let mut words = bytes.chunks_exact(8);
+    let h = words.by_ref().fold(0xcbf2_9ce4_8422_2325_u64, |h, w| {
+        (h ^ u64::from_le_bytes(w.try_into().unwrap())).wrapping_mul(PRIME)
+    });
+    words
+        .remainder()
+        .iter()
+        .fold(h, |h, b| (h ^ u64::from(*b)).wrapping_mul(PRIME))
+}
+
+/// The checksum, of the whole or of bytes read in pieces of any length, is its definition.
 #[test]
 fn the_streaming_checksum_equals_the_whole_one() {
     let bytes: Vec<u8> = (0..1000_u32)
@@ -171,7 +185,18 @@ fn the_streaming_checksum_equals_the_whole_one() {
             at += n;
         }
         sum.update(&bytes[at..]);
-        assert_eq!(sum.finish(), checksum(&bytes), "pieces {pieces:?}");
+        assert_eq!(
+            sum.finish(),
+            checksum_by_definition(&bytes),
+            "pieces {pieces:?}"
+        );
+    }
+    for n in [0, 1, 7, 8, 9, 999] {
+        assert_eq!(
+            checksum(&bytes[..n]),
+            checksum_by_definition(&bytes[..n]),
+            "{n} bytes"
+        );
     }
     assert_ne!(checksum(&bytes[..999]), checksum(&bytes));
 }

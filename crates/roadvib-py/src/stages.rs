@@ -4,7 +4,7 @@
 //! functions (`site transfer`), returned as dicts of NumPy arrays.
 
 use crate::convert::array;
-use crate::errors::{guarded, ScenarioError};
+use crate::errors::{guarded, RoadvibError, ScenarioError};
 use crate::predict::computed;
 use crate::scenario::PyScenario;
 use num_complex::Complex64;
@@ -334,7 +334,8 @@ pub fn site_transfer<'py>(
             "speed_m_s = {speed}: the vehicle speed must be finite and > 0"
         )));
     }
-    let store = cache_dir.map(SiteStore::new);
+    // This stage returns K̃_s per (ω, k_y): a store that keeps it (a miss on entries without).
+    let store = cache_dir.map(|dir| SiteStore::new(dir).keeping_soil_impedance());
     let (tf, from_store) = computed(py, progress, |observer| {
         let grid = site_grid_params(site, speed).map_err(PredictionError::from)?;
         let omegas = site.transfer_omegas();
@@ -357,7 +358,12 @@ pub fn site_transfer<'py>(
     for w in 0..tf.omega.len() {
         for j in 0..tf.n_ky[w] {
             imp_axes.extend([f_hz(w), tf.ky(j)]);
-            imp.extend(tf.soil_impedance(w, j));
+            let Some(kk_s) = tf.soil_impedance(w, j) else {
+                return Err(RoadvibError::new_err(
+                    "the site table holds no soil impedance K_s(k_y, w)",
+                ));
+            };
+            imp.extend(kk_s);
             for (r, rec) in tf.receivers.iter().enumerate() {
                 axes.extend([f_hz(w), tf.ky(j), rec.x_m, rec.depth_m]);
                 values.extend(tf.value(w, j, r));

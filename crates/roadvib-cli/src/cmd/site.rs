@@ -125,7 +125,11 @@ fn transfer(args: TransferArgs) -> Result<()> {
     for w in 0..tf.omega.len() {
         for j in 0..tf.n_ky[w] {
             imp_axes.extend([f_hz(w), tf.ky(j)]);
-            imp.extend(tf.soil_impedance(w, j));
+            // Computed here (transfer_functions), not read from the store: always held.
+            let Some(kk_s) = tf.soil_impedance(w, j) else {
+                bail!("the transfer functions hold no soil impedance (a table from the site store)");
+            };
+            imp.extend(kk_s);
         }
     }
     let comments = vec![

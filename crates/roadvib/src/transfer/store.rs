@@ -30,6 +30,13 @@
 //! checksum of all preceding bytes ([`checksum`]). The receivers, frequencies and `x_S` are
 //! those of the key. Entries of other formats (`RVSITE03` and earlier, keyed by text) are
 //! never read.
+//!
+//! The `K̃_s` array is written empty unless the store keeps the soil impedance
+//! ([`SiteStore::keeping_soil_impedance`]): the synthesis reads `h̃` and `K̃_s(k_y = 0)` only,
+//! and the soil impedance per `(ω, k_y)` would add 2 values per 3 × receivers values of `h̃`
+//! (13 % of a five-receiver entry). A store that keeps it treats an entry without it as a miss
+//! (and replaces it by one with it, which serves both kinds of store); a store that does not
+//! drops it on reading ([`TransferFunctions::soil_impedance`] is `None`).
 
 mod housekeeping;
 mod key;
@@ -89,12 +96,25 @@ pub struct Fetched {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct SiteStore {
     dir: PathBuf,
+    keep_soil_impedance: bool,
 }
 
 impl SiteStore {
     /// The store in `dir` (created when the first entry is written).
     pub fn new(dir: impl Into<PathBuf>) -> Self {
-        Self { dir: dir.into() }
+        Self {
+            dir: dir.into(),
+            keep_soil_impedance: false,
+        }
+    }
+
+    /// The same store, keeping the soil impedance `K̃_s` per `(ω, k_y)` in the tables it reads
+    /// and writes (module doc): for callers that read [`TransferFunctions::soil_impedance`].
+    pub fn keeping_soil_impedance(self) -> Self {
+        Self {
+            keep_soil_impedance: true,
+            ..self
+        }
     }
 
     /// The store's folder.
@@ -155,7 +175,7 @@ impl SiteStore {
         others.sort();
         std::iter::once(exact)
             .chain(others)
-            .filter_map(|path| read_entry(&path, &key, request))
+            .filter_map(|path| read_entry(&path, &key, request, self.keep_soil_impedance))
             .find_map(|tf| {
                 if tf.ky_step_rad_m == step {
                     Some(tf)
@@ -179,7 +199,7 @@ impl SiteStore {
             return Ok(());
         }
         std::fs::create_dir_all(&self.dir)?;
-        let bytes = encode(&key, table);
+        let bytes = encode(&key, table, self.keep_soil_impedance);
         crate::files::write_atomic(&self.entry_path(&key, table.ky_step_rad_m), |out| {
             out.write_all(&bytes)
         })
@@ -212,7 +232,7 @@ impl Writer {
     }
 }
 
-fn encode(key: &SiteKey, tf: &TransferFunctions) -> Vec<u8> {
+fn encode(key: &SiteKey, tf: &TransferFunctions, keep_soil_impedance: bool) -> Vec<u8> {
     let mut w = Writer(FORMAT.to_vec());
     w.u64(key.as_bytes().len() as u64);
     w.0.extend_from_slice(key.as_bytes());
@@ -220,10 +240,12 @@ fn encode(key: &SiteKey, tf: &TransferFunctions) -> Vec<u8> {
     w.f64s(tf.n_ky.iter().map(|&n| n as f64));
     w.f64s(tf.offsets.iter().map(|&n| n as f64));
     w.complexes(3 * tf.values.len(), tf.values.iter().flatten());
-    w.complexes(
-        2 * tf.soil_impedance.len(),
-        tf.soil_impedance.iter().flatten(),
-    );
+    let kk_s: &[[Complex64; 2]] = if keep_soil_impedance {
+        &tf.soil_impedance
+    } else {
+        &[] // not stored (module doc)
+    };
+    w.complexes(2 * kk_s.len(), kk_s.iter().flatten());
     w.f64s(tf.info.ky_max_rad_m.iter().copied());
     w.f64s(tf.info.n_fft.iter().map(|&n| n as f64));
     let kk = &tf.info.kk_s_at_ky0;
@@ -386,7 +408,14 @@ impl Reader {
 
 /// The entry at `path` if it is intact and for `key`, with the request's receivers,
 /// frequencies, `x_S` and grid parameters but its own `k_y` step.
-fn read_entry(path: &Path, key: &SiteKey, request: &TransferRequest) -> Option<TransferFunctions> {
+/// `keep_soil_impedance`: an entry without `K̃_s` per `(ω, k_y)` is a miss; without it, an
+/// entry's `K̃_s` is dropped.
+fn read_entry(
+    path: &Path,
+    key: &SiteKey,
+    request: &TransferRequest,
+    keep_soil_impedance: bool,
+) -> Option<TransferFunctions> {
     let mut r = Reader::open(path)?;
     if r.take(8)? != FORMAT {
         return None;
@@ -402,7 +431,7 @@ fn read_entry(path: &Path, key: &SiteKey, request: &TransferRequest) -> Option<T
     let n_ky = r.counts()?;
     let offsets = r.counts()?;
     let values: Vec<[Complex64; 3]> = r.complex_arrays()?;
-    let soil_impedance: Vec<[Complex64; 2]> = r.complex_arrays()?;
+    let mut soil_impedance: Vec<[Complex64; 2]> = r.complex_arrays()?;
     let ky_max_rad_m = r.f64s()?;
     let n_fft = r.counts()?;
     let kk_s_at_ky0 = r
@@ -412,6 +441,15 @@ fn read_entry(path: &Path, key: &SiteKey, request: &TransferRequest) -> Option<T
         .collect();
     if r.left != 0 || r.sum.finish() != r.u64_checksum()? {
         return None;
+    }
+    let held = !soil_impedance.is_empty();
+    if held && soil_impedance.len() != n_ky.iter().sum::<usize>() {
+        return None;
+    }
+    match (keep_soil_impedance, held) {
+        (true, false) => return None, // asked for, not in the entry
+        (false, true) => soil_impedance = Vec::new(), // in the entry, not asked for
+        _ => {}
     }
     let tf = TransferFunctions {
         receivers: request.receivers.to_vec(),

@@ -81,7 +81,8 @@ pub struct TransferFunctions {
     pub values: Vec<[Complex64; 3]>,
     /// Diagonal of the soil impedance `K̃_s` (eq. 2.30) per `(ω, k_y)`: `[K̃_s(1,1), K̃_s(2,2)]`
     /// \[N/m per m, N m/rad per m\] (the off-diagonal terms vanish by symmetry); see
-    /// [`Self::soil_impedance`].
+    /// [`Self::soil_impedance`]. Empty in a table read from the site store, which keeps only
+    /// what the synthesis reads (`K̃_s(k_y = 0)` stays in [`TransferInfo::kk_s_at_ky0`]).
     pub soil_impedance: Vec<[Complex64; 2]>,
     /// Diagnostics.
     pub info: TransferInfo,
@@ -101,7 +102,7 @@ pub(crate) fn cubic_weights(s: f64) -> [f64; 4] {
 impl TransferFunctions {
     /// Checks the layout of the module doc: one `n_ky`, `k_y,max`, FFT size and `K̃_s(k_y = 0)`
     /// per frequency, `offsets` from 0 in steps of `n_ky · n_receivers` ending at the length of
-    /// `values`, one `K̃_s` per `(ω, k_y)`, finite positive frequencies and `k_y` step. Every
+    /// `values`, one `K̃_s` per `(ω, k_y)` or none, finite positive frequencies and `k_y` step. Every
     /// table built outside [`crate::transfer::transfer_functions`] (the site store) is checked
     /// so: the accessors then cannot index out of range.
     pub fn validate(&self) -> Result<(), super::TransferError> {
@@ -131,8 +132,10 @@ impl TransferFunctions {
         {
             return bad("offsets do not match n_ky × receivers");
         }
-        if self.soil_impedance.len() != self.n_ky.iter().sum::<usize>() {
-            return bad("soil impedance not one per (ω, k_y)");
+        if !self.soil_impedance.is_empty()
+            && self.soil_impedance.len() != self.n_ky.iter().sum::<usize>()
+        {
+            return bad("soil impedance neither one per (ω, k_y) nor none");
         }
         if self.n_ky.contains(&0) {
             return bad("a frequency without k_y values");
@@ -160,14 +163,16 @@ impl TransferFunctions {
         self.values[self.offsets[w] + j * self.n_receivers() + r]
     }
 
-    /// The diagonal of `K̃_s(k_y = j dk_y, ω_w)`, eq. (2.30): vertical and rocking terms.
+    /// The diagonal of `K̃_s(k_y = j dk_y, ω_w)`, eq. (2.30): vertical and rocking terms;
+    /// `None` when the table does not hold them (read from the site store).
     ///
     /// # Panics
     ///
     /// If an index is out of range.
-    pub fn soil_impedance(&self, w: usize, j: usize) -> [Complex64; 2] {
+    pub fn soil_impedance(&self, w: usize, j: usize) -> Option<[Complex64; 2]> {
         assert!(j < self.n_ky[w], "k_y index {j} beyond {}", self.n_ky[w]);
-        self.soil_impedance[self.offsets[w] / self.n_receivers() + j]
+        (!self.soil_impedance.is_empty())
+            .then(|| self.soil_impedance[self.offsets[w] / self.n_receivers() + j])
     }
 
     /// The table on the coarser step `ky_step_rad_m = M dk_y` (`M` a whole number): every
@@ -203,7 +208,7 @@ impl TransferFunctions {
             for j in 0..n {
                 let start = self.offsets[w] + j * m * n_r;
                 values.extend_from_slice(&self.values[start..start + n_r]);
-                soil_impedance.push(self.soil_impedance(w, j * m));
+                soil_impedance.extend(self.soil_impedance(w, j * m));
             }
         }
         offsets.push(values.len());

@@ -193,12 +193,12 @@ fn soil_impedance_is_tabulated_per_wavenumber() {
             .expect("valid site");
         assert_eq!(t.soil_impedance.len(), t.n_ky.iter().sum::<usize>());
         for w in 0..omegas.len() {
-            let k0 = t.soil_impedance(w, 0);
+            let k0 = t.soil_impedance(w, 0).expect("computed tables hold K̃_s");
             assert_eq!(k0[0], t.info.kk_s_at_ky0[w][(0, 0)]);
             assert_eq!(k0[1], t.info.kk_s_at_ky0[w][(1, 1)]);
             for j in 0..t.n_ky[w] {
                 assert!(
-                    t.soil_impedance(w, j)[0].im > 0.0,
+                    t.soil_impedance(w, j).unwrap()[0].im > 0.0,
                     "route {route:?}, w {w}, j {j}"
                 );
             }

@@ -82,7 +82,15 @@ fn table(request: &TransferRequest, n_ky: &[usize]) -> TransferFunctions {
     }
 }
 
-/// A stored entry comes back bit for bit; a flipped byte, a truncated file and a changed
+/// `table` as the store gives it back: without the soil impedance per `(ω, k_y)`.
+fn as_stored(table: &TransferFunctions) -> TransferFunctions {
+    TransferFunctions {
+        soil_impedance: Vec::new(),
+        ..table.clone()
+    }
+}
+
+/// A stored entry comes back bit for bit (but for `K̃_s` per `(ω, k_y)`, not stored); a flipped byte, a truncated file and a changed
 /// input are each a miss, never a wrong result.
 #[test]
 fn round_trip_and_corruption_are_detected() {
@@ -92,7 +100,7 @@ fn round_trip_and_corruption_are_detected() {
     let t = table(&req, &[5, 4]);
     t.validate().unwrap();
     store.store(&req, &t).unwrap();
-    assert_eq!(store.load(&req), Some(t.clone()));
+    assert_eq!(store.load(&req), Some(as_stored(&t)));
     // Another input: a receiver's distance, the load's position, a layer's damping, a grid
     // parameter, a frequency.
     let moved = [Receiver::new(8.0, 0.0, 0.0), Receiver::new(24.5, 5.0, 1.5)];
@@ -138,7 +146,7 @@ fn round_trip_and_corruption_are_detected() {
     // A flipped bit among the values (caught by the checksum alone), a byte appended, and a
     // length prefix claiming more than the file holds (refused before allocating).
     let mut flipped = bytes.clone();
-    let at = bytes.len() - 200;
+    let at = bytes.len() - 204; // in the last h̃ value (the arrays after it take 200 bytes)
     flipped[at] ^= 0x10;
     std::fs::write(&path, &flipped).unwrap();
     assert_eq!(store.load(&req), None, "flipped value");
@@ -152,7 +160,7 @@ fn round_trip_and_corruption_are_detected() {
     std::fs::write(&path, &huge).unwrap();
     assert_eq!(store.load(&req), None, "length prefix beyond the file");
     std::fs::write(&path, &bytes).unwrap();
-    assert_eq!(store.load(&req), Some(t.clone()), "intact again");
+    assert_eq!(store.load(&req), Some(as_stored(&t)), "intact again");
     std::fs::remove_dir_all(store.dir()).unwrap();
 }
 
@@ -201,6 +209,61 @@ fn the_streaming_checksum_equals_the_whole_one() {
     assert_ne!(checksum(&bytes[..999]), checksum(&bytes));
 }
 
+/// `entry` (of two frequencies) as it was written before the soil impedance per `(ω, k_y)`
+/// was left out: `kk_s` in its array, the checksum recomputed.
+fn with_soil_impedance_array(entry: &[u8], kk_s: &[[Complex64; 2]]) -> Vec<u8> {
+    // After the K̃_s array: k_y,max and n_fft (8 + 2 × 8 bytes each), K̃_s(k_y = 0) (8 + 2 × 64)
+    // and the checksum (8).
+    let tail = 24 + 24 + 136 + 8;
+    let at = entry.len() - tail - 8;
+    assert_eq!(entry[at..at + 8], [0; 8], "an empty K̃_s array");
+    let mut bytes = entry[..at].to_vec();
+    bytes.extend_from_slice(&(4 * kk_s.len() as u64).to_le_bytes());
+    for c in kk_s.iter().flatten() {
+        bytes.extend_from_slice(&c.re.to_le_bytes());
+        bytes.extend_from_slice(&c.im.to_le_bytes());
+    }
+    bytes.extend_from_slice(&entry[at + 8..entry.len() - 8]);
+    let sum = checksum(&bytes);
+    bytes.extend_from_slice(&sum.to_le_bytes());
+    bytes
+}
+
+/// The store keeps no `K̃_s` per `(ω, k_y)` unless asked (an empty array, 13 % of a
+/// five-receiver entry saved); an entry written with it, in the same format before, is still
+/// served (without it), and one whose `K̃_s` array has neither none nor one value per
+/// `(ω, k_y)` is a miss.
+#[test]
+fn entries_with_and_without_the_soil_impedance_are_read() {
+    let store = SiteStore::new(scratch("soil-impedance"));
+    let (soil, road) = (SoilProfile::report_homogeneous(), road());
+    let req = request(&soil, &road, 0.0219);
+    let t = table(&req, &[5, 4]);
+    store.store(&req, &t).unwrap();
+    let key = SiteKey::of(&req).unwrap();
+    let path = store.entry_path(&key, t.ky_step_rad_m);
+    let new = std::fs::read(&path).unwrap();
+    let old = with_soil_impedance_array(&new, &t.soil_impedance);
+    assert_eq!(old.len(), new.len() + 9 * 32, "9 (ω, k_y) of 2 complex values");
+    std::fs::write(&path, &old).unwrap();
+    assert_eq!(store.load(&req), Some(as_stored(&t)), "written with K̃_s");
+    // A store that keeps K̃_s reads it back, misses an entry without it and then writes one
+    // with it, which the other kind of store serves as well.
+    let keeping = store.clone().keeping_soil_impedance();
+    assert_eq!(keeping.load(&req), Some(t.clone()), "kept");
+    std::fs::write(&path, &new).unwrap();
+    assert_eq!(keeping.load(&req), None, "asked for, not stored");
+    keeping.store(&req, &t).unwrap();
+    assert_eq!(std::fs::read(&path).unwrap(), old, "the layout of before");
+    assert_eq!(keeping.load(&req), Some(t.clone()));
+    assert_eq!(store.load(&req), Some(as_stored(&t)));
+    let short = with_soil_impedance_array(&new, &t.soil_impedance[1..]);
+    std::fs::write(&path, &short).unwrap();
+    assert_eq!(store.load(&req), None, "one K̃_s short");
+    assert_eq!(keeping.load(&req), None, "one K̃_s short, kept");
+    std::fs::remove_dir_all(store.dir()).unwrap();
+}
+
 /// An entry of another format at the entry's own path (the previous format's magic, or a
 /// checksum that is right for bytes of another layout) is ignored, not misread; so is an
 /// entry whose key was written by another model revision.
@@ -232,7 +295,7 @@ fn entries_of_other_formats_and_revisions_are_ignored() {
     // A layout that fails validation (offsets shifted), checksum valid.
     let mut broken = t.clone();
     broken.offsets[1] += 1;
-    let bytes = encode(&key, &broken);
+    let bytes = encode(&key, &broken, false);
     std::fs::write(&path, &bytes).unwrap();
     assert_eq!(store.load(&req), None, "inconsistent layout");
     std::fs::remove_dir_all(store.dir()).unwrap();
@@ -267,7 +330,9 @@ fn an_entry_serves_whole_multiples_of_its_step() {
     assert_eq!(coarse.n_ky, vec![4, 3]);
     let re: Vec<f64> = coarse.values.iter().map(|h| h[0].re).collect();
     assert_eq!(re, vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0]);
-    assert_eq!(coarse.soil_impedance(1, 2)[0].re, 1e8 + 12.0);
+    assert_eq!(coarse.soil_impedance(1, 2), None, "not stored");
+    let in_memory = t.with_ky_step(0.02).expect("a multiple");
+    assert_eq!(in_memory.soil_impedance(1, 2).unwrap()[0].re, 1e8 + 12.0);
     assert!(store.load(&at(0.015)).is_none(), "not a multiple");
     assert!(store.load(&at(0.005)).is_none(), "finer");
     // A run at the coarse step stores its own entry, preferred from then on.
@@ -275,7 +340,7 @@ fn an_entry_serves_whole_multiples_of_its_step() {
     own.values[1][0] = Complex64::new(-1.0, 1.0);
     store.store(&at(0.02), &own).unwrap();
     assert_eq!(store.load(&at(0.02)), Some(own));
-    assert_eq!(store.load(&fine), Some(t));
+    assert_eq!(store.load(&fine), Some(as_stored(&t)));
     std::fs::remove_dir_all(store.dir()).unwrap();
 }
 

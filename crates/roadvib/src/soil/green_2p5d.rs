@@ -725,4 +725,51 @@ mod tests {
             g.warnings
         );
     }
+
+    /// Table 4.7's layered soil: the 2.5D Green's functions against the axisymmetric ones
+    /// transformed along the road ([`crate::soil::reference::green_2p5d_by_y_transform`],
+    /// sharing no code with this module), at 31 Hz (the frequency of the P branch point's old
+    /// grid error) and x ≈ 8 m, k_y from 0 to 1.5 k_hi. Criterion: 1e-4 of the largest |ũ|
+    /// over k_y per component for k_y > 0 (the reference's truncation at 700 m leaves 8e-5 at
+    /// k_hi/8 and ≤ 5e-5 from k_hi/4 on); 4e-4 at k_y = 0, where the half-space's P waves leave 2.9e-4 beyond
+    /// 700 m (with the reference taken to 1400 m, 1.5e-5 at every k_y: the gap is the
+    /// reference's). The default and the refined parameters agree to 2e-7 of the peak.
+    #[test]
+    fn layered_2p5d_is_the_y_transform_of_the_axisymmetric() {
+        use crate::soil::reference::green_2p5d_by_y_transform;
+        use crate::soil::{LayeredKernel, SoilProfile};
+        let kernel = LayeredKernel::new(&SoilProfile::report_table_4_7(), 0.0, 0.0).unwrap();
+        let omega = Complex64::new(2.0 * PI * 31.0, 0.0);
+        let k_hi = PoleBand::new(&kernel, omega).k_hi;
+        let ky: Vec<f64> = (0..=12).map(|j| j as f64 * 0.125 * k_hi).collect();
+        let g = green_2p5d(&kernel, &ky, omega, 24.5, 0.5, &Green2p5dParams::default())
+            .expect("valid request");
+        assert!(g.warnings.is_empty(), "{:?}", g.warnings);
+        let col = g
+            .x_m
+            .iter()
+            .position(|x| (x - 8.0).abs() <= 0.5 * g.grid.dx_m)
+            .unwrap();
+        let reference = green_2p5d_by_y_transform(&kernel, g.x_m[col], &ky, omega, 700.0)
+            .expect("valid request");
+        let got = |row: usize| [g.uxz[row][col], g.uyz[row][col], g.uzz[row][col]];
+        let peak: [f64; 3] = std::array::from_fn(|c| {
+            reference
+                .values
+                .iter()
+                .map(|v| v[c].norm())
+                .fold(0.0, f64::max)
+        });
+        for (row, want) in reference.values.iter().enumerate() {
+            let tolerance = if row == 0 { 4e-4 } else { 1e-4 };
+            for c in 0..3 {
+                let error = (got(row)[c] - want[c]).norm() / peak[c];
+                assert!(
+                    error <= tolerance,
+                    "k_y = {:.3} k_hi, component {c}: {error:.2e} of the peak",
+                    ky[row] / k_hi
+                );
+            }
+        }
+    }
 }

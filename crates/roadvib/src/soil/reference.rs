@@ -1,5 +1,7 @@
 //! A second, independent route to the axisymmetric Green's functions of a layered soil, for
 //! checks: slow, error-controlled, and sharing no grid code with [`crate::soil::green`].
+//! [`green_2p5d_by_y_transform`] gives the 2.5D ones from the axisymmetric ones, by a route
+//! that shares nothing with [`crate::soil::green_2p5d`].
 //!
 //! # Scheme
 //!
@@ -41,6 +43,12 @@
 //!   and Products, 7th ed., Academic Press.
 //! - [Piessens et al. 1983] R. Piessens, E. de Doncker-Kapenga, C. W. Überhuber,
 //!   D. K. Kahaner, QUADPACK, Springer. doi:10.1007/978-3-642-61786-7
+
+mod y_transform;
+
+pub use y_transform::{
+    green_2p5d_by_y_transform, YTransform, Y_TRANSFORM_ORDER, Y_TRANSFORM_PANEL_M,
+};
 
 use super::green_2p5d::bessel_k0;
 use super::halfspace::HomogeneousHalfspace;

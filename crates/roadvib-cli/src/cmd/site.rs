@@ -127,7 +127,9 @@ fn transfer(args: TransferArgs) -> Result<()> {
             imp_axes.extend([f_hz(w), tf.ky(j)]);
             // Computed here (transfer_functions), not read from the store: always held.
             let Some(kk_s) = tf.soil_impedance(w, j) else {
-                bail!("the transfer functions hold no soil impedance (a table from the site store)");
+                bail!(
+                    "the transfer functions hold no soil impedance (a table from the site store)"
+                );
             };
             imp.extend(kk_s);
         }

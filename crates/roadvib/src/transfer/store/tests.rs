@@ -244,7 +244,11 @@ fn entries_with_and_without_the_soil_impedance_are_read() {
     let path = store.entry_path(&key, t.ky_step_rad_m);
     let new = std::fs::read(&path).unwrap();
     let old = with_soil_impedance_array(&new, &t.soil_impedance);
-    assert_eq!(old.len(), new.len() + 9 * 32, "9 (ω, k_y) of 2 complex values");
+    assert_eq!(
+        old.len(),
+        new.len() + 9 * 32,
+        "9 (ω, k_y) of 2 complex values"
+    );
     std::fs::write(&path, &old).unwrap();
     assert_eq!(store.load(&req), Some(as_stored(&t)), "written with K̃_s");
     // A store that keeps K̃_s reads it back, misses an entry without it and then writes one

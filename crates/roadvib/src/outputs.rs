@@ -240,6 +240,13 @@ pub const STOCHASTIC_SUMMARY: OutputKind = OutputKind {
     ],
 };
 
+/// `summary.json` of `roadvib soil invert` ([`crate::site_id::outputs::InversionSummary`]).
+pub const SOIL_INVERSION_SUMMARY: OutputKind = OutputKind {
+    name: "roadvib-soil-inversion-summary",
+    schema_version: 1,
+    units: &[("vs30_m_s", "m/s"), ("vs30_range_m_s", "m/s")],
+};
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -260,6 +267,7 @@ mod tests {
             ASSESSMENT,
             ASSESS_RECORDS,
             STOCHASTIC_SUMMARY,
+            SOIL_INVERSION_SUMMARY,
         ];
         for (i, a) in all.iter().enumerate() {
             assert!(all[i + 1..].iter().all(|b| b.name != a.name));

@@ -9,6 +9,7 @@ pub mod road;
 pub mod run;
 pub mod site;
 pub mod soil;
+pub mod soil_invert;
 pub mod sweep;
 pub mod vehicle;
 pub mod vehicle_identify;

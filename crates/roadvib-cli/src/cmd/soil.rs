@@ -1,4 +1,5 @@
-//! `roadvib soil dispersion` and `roadvib soil green` (report §2.3, §4.4.3, §4.6.1).
+//! `roadvib soil dispersion`, `roadvib soil green` (report §2.3, §4.4.3, §4.6.1) and `roadvib
+//! soil invert` ([`crate::cmd::soil_invert`]).
 
 use crate::output::write_csv;
 use crate::values::{parse_values, Values};
@@ -29,6 +30,16 @@ pub enum SoilCommand {
     /// (defaults chosen by a convergence test); a warning is printed when a grid cannot
     /// resolve a receiver or a pole. Frequencies must be > 0 and the soil damped.
     Green(GreenArgs),
+    /// A layered profile from an experimental dispersion curve (report §4.4.2–4.4.3, table
+    /// 4.6): differential evolution over N layers on a half-space, the misfit weighted by the
+    /// curve's σ, and the ensemble of models that fit within the data's uncertainty.
+    ///
+    /// Writes best_soil.toml (a [soil] table every roadvib command reads), fit.csv (f_hz,
+    /// c_observed_m_s, c_fit_m_s), ensemble.csv (misfit, thickness<i>_m, cs<i>_m_s,
+    /// cs_halfspace_m_s per accepted model, best first), vs_envelope.csv (V_s quantiles of
+    /// the accepted models per depth), summary.json (misfit_rms_relative, vs30_m_s,
+    /// models_accepted, …) and models/model_NN.toml (the 20 best accepted models).
+    Invert(crate::cmd::soil_invert::InvertArgs),
 }
 
 /// Arguments of `soil green`.
@@ -77,6 +88,7 @@ pub fn run(command: SoilCommand) -> Result<()> {
     match command {
         SoilCommand::Dispersion(args) => dispersion(args),
         SoilCommand::Green(args) => green(args),
+        SoilCommand::Invert(args) => crate::cmd::soil_invert::invert_command(args),
     }
 }
 

@@ -11,8 +11,9 @@
 //! - [`bounds`], [`invert`](mod@invert): the parameter space and the inversion by differential
 //!   evolution, with the accepted ensemble.
 //! - [`profile`]: `V_s(z)`, `V_s30`, ensemble envelopes, models as `[soil]` TOML.
+//! - [`outputs`]: the tables and the summary `roadvib soil invert` writes.
 //!
-//! Not yet here: SASW processing of records, SCPT interval velocities, damping from
+//! `roadvib soil invert` is the command. Not yet here: SASW processing of records, SCPT interval velocities, damping from
 //! attenuation, and predictions over a soil ensemble.
 //!
 //! Units are SI; velocities in m/s, depths positive down from the surface.
@@ -22,6 +23,7 @@ pub mod curve;
 pub mod effective;
 pub mod error;
 pub mod invert;
+pub mod outputs;
 pub mod profile;
 
 pub use curve::{DispersionCurve, DispersionPoint};

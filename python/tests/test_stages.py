@@ -119,3 +119,28 @@ def test_site_transfer_equals_the_site_transfer_npy_files(small_plateau_file, tm
     np.testing.assert_array_equal(t.soil_impedance_axes, np.load(out / "soil_impedance_axes.npy"))
     summary = json.loads((out / "site_summary.json").read_text())
     assert t.ky_step_rad_m == summary["ky_step_rad_m"] and int(t.n_ky.sum()) == summary["n_ky_total"]
+
+
+def test_site_transfer_through_a_store_keeps_the_soil_impedance(small_plateau_file, tmp_path):
+    """Entries a prediction writes hold no K_s per (w, k_y) (the synthesis does not read it):
+    for site_transfer such an entry is a miss; the entry it writes instead holds K_s and
+    serves both, with the same numbers as a computation without a store."""
+    scenario = roadvib.Scenario.from_file(small_plateau_file)
+    cache = tmp_path / "cache"
+    first = roadvib.predict(scenario, cache_dir=cache, warn=False)
+    entries = sorted(cache.glob("site-*.bin"))
+    assert len(entries) == 1
+    size_without = entries[0].stat().st_size
+    fresh = roadvib.site_transfer(scenario)
+    t = roadvib.site_transfer(scenario, cache_dir=cache)
+    assert not t.from_store
+    assert entries[0].stat().st_size > size_without
+    again = roadvib.site_transfer(scenario, cache_dir=cache)
+    assert again.from_store
+    for a in (t, again):
+        np.testing.assert_array_equal(a.soil_impedance, fresh.soil_impedance)
+        np.testing.assert_array_equal(a.transfer, fresh.transfer)
+    assert not first.summary["site_from_cache"]
+    second = roadvib.predict(scenario, cache_dir=cache, warn=False)
+    assert second.summary["site_from_cache"]
+    np.testing.assert_array_equal(second.velocity_m_s, first.velocity_m_s)

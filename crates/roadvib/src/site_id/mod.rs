@@ -12,8 +12,10 @@
 //!   evolution, with the accepted ensemble.
 //! - [`profile`]: `V_s(z)`, `V_s30`, ensemble envelopes, models as `[soil]` TOML.
 //! - [`outputs`]: the tables and the summary `roadvib soil invert` writes.
+//! - [`scpt`]: interval velocities of a seismic cone penetration test, Poisson's ratio, a
+//!   layered model.
 //!
-//! `roadvib soil invert` is the command. Not yet here: SASW processing of records, SCPT interval velocities, damping from
+//! `roadvib soil invert` is the command. Not yet here: SASW processing of records, damping from
 //! attenuation, and predictions over a soil ensemble.
 //!
 //! Units are SI; velocities in m/s, depths positive down from the surface.
@@ -25,6 +27,7 @@ pub mod error;
 pub mod invert;
 pub mod outputs;
 pub mod profile;
+pub mod scpt;
 
 pub use curve::{DispersionCurve, DispersionPoint};
 pub use error::SiteIdError;

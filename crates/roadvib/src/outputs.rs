@@ -247,6 +247,17 @@ pub const SOIL_INVERSION_SUMMARY: OutputKind = OutputKind {
     units: &[("vs30_m_s", "m/s"), ("vs30_range_m_s", "m/s")],
 };
 
+/// `summary.json` of `roadvib soil scpt`.
+pub const SOIL_SCPT_SUMMARY: OutputKind = OutputKind {
+    name: "roadvib-soil-scpt-summary",
+    schema_version: 1,
+    units: &[
+        ("vs30_m_s", "m/s"),
+        ("vs_range_m_s", "m/s"),
+        ("source_offset_m", "m"),
+    ],
+};
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -268,6 +279,7 @@ mod tests {
             ASSESS_RECORDS,
             STOCHASTIC_SUMMARY,
             SOIL_INVERSION_SUMMARY,
+            SOIL_SCPT_SUMMARY,
         ];
         for (i, a) in all.iter().enumerate() {
             assert!(all[i + 1..].iter().all(|b| b.name != a.name));

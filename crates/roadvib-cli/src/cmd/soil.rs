@@ -1,5 +1,5 @@
-//! `roadvib soil dispersion`, `roadvib soil green` (report §2.3, §4.4.3, §4.6.1) and `roadvib
-//! soil invert` ([`crate::cmd::soil_invert`]).
+//! `roadvib soil dispersion`, `roadvib soil green` (report §2.3, §4.4.3, §4.6.1), `roadvib
+//! soil invert` ([`crate::cmd::soil_invert`]) and `roadvib soil scpt` ([`crate::cmd::soil_scpt`]).
 
 use crate::output::write_csv;
 use crate::values::{parse_values, Values};
@@ -40,6 +40,15 @@ pub enum SoilCommand {
     /// the accepted models per depth), summary.json (misfit_rms_relative, vs30_m_s,
     /// models_accepted, …) and models/model_NN.toml (the 20 best accepted models).
     Invert(crate::cmd::soil_invert::InvertArgs),
+    /// Interval velocities of a seismic cone penetration test (report §4.4.3, figs
+    /// 4.15–4.16): per shot, the delay between the cone's two geophones (cross-correlation
+    /// refined below one sample, or first-arrival picks) over the difference of the slant
+    /// paths R = sqrt(z² + s²); shear waves from horizontal impacts, compression waves from
+    /// vertical ones, Poisson's ratio where both are measured, and a layered model.
+    ///
+    /// Writes intervals.csv (depth_top_m, depth_bottom_m, vs_m_s, vp_m_s, poisson_ratio,
+    /// delays and correlations), scpt_soil.toml (a [soil] table) and summary.json.
+    Scpt(crate::cmd::soil_scpt::ScptArgs),
 }
 
 /// Arguments of `soil green`.
@@ -89,6 +98,7 @@ pub fn run(command: SoilCommand) -> Result<()> {
         SoilCommand::Dispersion(args) => dispersion(args),
         SoilCommand::Green(args) => green(args),
         SoilCommand::Invert(args) => crate::cmd::soil_invert::invert_command(args),
+        SoilCommand::Scpt(args) => crate::cmd::soil_scpt::scpt_command(args),
     }
 }
 

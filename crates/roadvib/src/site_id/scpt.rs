@@ -32,6 +32,8 @@
 //!
 //! From `r = v_p / v_s`: `ν = (r² − 2) / (2 (r² − 1))` (`r > √2`; `ν = 1/3` for `r = 2`).
 
+pub mod config;
+
 use super::error::{check, SiteIdError};
 use crate::soil::{Base, Halfspace, Layer, SoilProfile};
 

@@ -174,4 +174,3 @@ fn bad_shots_are_named() {
     let e = interval_velocity(&shot, 1.0, fa, 0.05).unwrap_err();
     assert!(e.to_string().contains("delay"), "{e}");
 }
-

@@ -12,10 +12,11 @@
 //!   evolution, with the accepted ensemble.
 //! - [`profile`]: `V_s(z)`, `V_s30`, ensemble envelopes, models as `[soil]` TOML.
 //! - [`outputs`]: the tables and the summary `roadvib soil invert` writes.
+//! - [`sasw`]: the experimental dispersion curve from impact records at receiver pairs.
 //! - [`scpt`]: interval velocities of a seismic cone penetration test, Poisson's ratio, a
 //!   layered model.
 //!
-//! `roadvib soil invert` is the command. Not yet here: SASW processing of records, damping from
+//! `roadvib soil invert` is the command. Not yet here: damping from
 //! attenuation, and predictions over a soil ensemble.
 //!
 //! Units are SI; velocities in m/s, depths positive down from the surface.
@@ -27,6 +28,7 @@ pub mod error;
 pub mod invert;
 pub mod outputs;
 pub mod profile;
+pub mod sasw;
 pub mod scpt;
 
 pub use curve::{DispersionCurve, DispersionPoint};

@@ -1,0 +1,177 @@
+use super::*;
+
+/// disba's fundamental-mode curve of the two-layer profile (1.5 m at 120 m/s, 3 m at 200 m/s
+/// over 350 m/s; `tests/data/inversion_targets.csv`), 4–80 Hz.
+fn disba_two_layers() -> Vec<(f64, f64)> {
+    include_str!("../../../tests/data/inversion_targets.csv")
+        .lines()
+        .filter(|l| l.starts_with("two_layers,"))
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').skip(1).map(|x| x.parse().unwrap()).collect();
+            (v[0], v[1])
+        })
+        .collect()
+}
+
+/// `c(f)` by linear interpolation of `table`, constant beyond its ends.
+fn phase_velocity(table: &[(f64, f64)], f: f64) -> f64 {
+    if f <= table[0].0 {
+        return table[0].1;
+    }
+    for w in table.windows(2) {
+        if f <= w[1].0 {
+            let s = (f - w[0].0) / (w[1].0 - w[0].0);
+            return w[0].1 + s * (w[1].1 - w[0].1);
+        }
+    }
+    table[table.len() - 1].1
+}
+
+const RATE_HZ: f64 = 1000.0;
+const N: usize = 4096;
+
+/// The record at distance `x` of a wave field whose every frequency travels at `c(f)` of
+/// `table`: `u(x, ω) = W(ω) exp(−i ω x / c(ω))` with a flat source spectrum up to 100 Hz,
+/// plus `noise(m)` added to bin `m` (for the coherence test), transformed back.
+fn record(table: &[(f64, f64)], x: f64, noise: impl Fn(usize) -> Complex64) -> Vec<f64> {
+    let mut spectrum = vec![Complex64::new(0.0, 0.0); N];
+    for m in 1..N / 2 {
+        let f = m as f64 * RATE_HZ / N as f64;
+        if f > 100.0 {
+            break;
+        }
+        let phase = -2.0 * PI * f * x / phase_velocity(table, f);
+        spectrum[m] = Complex64::from_polar(1.0, phase) + noise(m);
+        spectrum[N - m] = spectrum[m].conj();
+    }
+    let ifft = FftPlanner::new().plan_fft_inverse(N);
+    ifft.process(&mut spectrum);
+    spectrum.iter().map(|c| c.re / N as f64).collect()
+}
+
+fn setup(table: &[(f64, f64)], x1: f64, d: f64) -> Setup {
+    Setup {
+        spacing_m: d,
+        impacts: vec![(
+            record(table, x1, |_| Complex64::new(0.0, 0.0)),
+            record(table, x1 + d, |_| Complex64::new(0.0, 0.0)),
+        )],
+        sample_rate_hz: RATE_HZ,
+    }
+}
+
+/// Receiver pairs at d = 1, 2, 4, 8 m (the near one at d, as in the report's set-ups): the
+/// phase velocity of every kept point is the one the records were made with (to 1e-9: the
+/// unwrapped phase is exact), every kept wavelength is within d/2 … 3d, and together the
+/// set-ups cover 11.5 Hz (λ = 3 × 8 m at c ≈ 275 m/s) to the source's 100 Hz.
+#[test]
+fn the_phase_velocity_of_the_records_comes_back() {
+    let table = disba_two_layers();
+    let params = SaswParams::default();
+    let mut all = Vec::new();
+    for (i, d) in [1.0, 2.0, 4.0, 8.0].into_iter().enumerate() {
+        let points = setup_points(&setup(&table, d, d), i, &params).unwrap();
+        assert!(points.len() > 10, "d = {d}: {} points", points.len());
+        for p in &points {
+            let want = phase_velocity(&table, p.frequency_hz);
+            assert!(
+                (p.c_phase_m_s / want - 1.0).abs() < 1e-9,
+                "d = {d}: {p:?} vs {want}"
+            );
+            let wavelength = p.c_phase_m_s / p.frequency_hz;
+            assert!(wavelength >= d / 2.0 && wavelength <= 3.0 * d, "{p:?}");
+            assert!((p.coherence - 1.0).abs() < 1e-12, "{p:?}");
+        }
+        all.extend(points);
+    }
+    let f_min = all
+        .iter()
+        .map(|p| p.frequency_hz)
+        .fold(f64::INFINITY, f64::min);
+    let f_max = all.iter().map(|p| p.frequency_hz).fold(0.0, f64::max);
+    assert!(f_min < 12.0 && f_max > 99.0, "{f_min} … {f_max}");
+    // The combined curve: per 1/12-octave bin the mean of the set-ups' points, within 1 % of
+    // the curve at the bin's mean frequency (the curve's own variation within a bin).
+    let curve = combined_curve(&all, &params).unwrap();
+    for p in curve.points() {
+        let want = phase_velocity(&table, p.frequency_hz);
+        assert!((p.c_phase_m_s / want - 1.0).abs() < 0.01, "{p:?} vs {want}");
+        assert!(p.sigma_m_s.unwrap() < 0.05 * p.c_phase_m_s, "{p:?}");
+    }
+}
+
+/// Four impacts whose far records carry, above 50 Hz, a disturbance of random phase 3 times
+/// the signal: γ² falls there (to ≈ 0.1 … 0.4) and no point above 50 Hz is kept; below,
+/// γ² = 1 and the points stay.
+#[test]
+fn incoherent_frequencies_are_masked() {
+    let table = disba_two_layers();
+    let mut state = 7_u64;
+    let mut random_phase = move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        2.0 * PI * ((state >> 11) as f64 / (1u64 << 53) as f64)
+    };
+    let impacts = (0..4)
+        .map(|_| {
+            let phases: Vec<f64> = (0..N / 2).map(|_| random_phase()).collect();
+            let noise = |m: usize| {
+                if m as f64 * RATE_HZ / N as f64 > 50.0 {
+                    Complex64::from_polar(3.0, phases[m])
+                } else {
+                    Complex64::new(0.0, 0.0)
+                }
+            };
+            (
+                record(&table, 4.0, |_| Complex64::new(0.0, 0.0)),
+                record(&table, 8.0, noise),
+            )
+        })
+        .collect();
+    let s = Setup {
+        spacing_m: 4.0,
+        impacts,
+        sample_rate_hz: RATE_HZ,
+    };
+    let points = setup_points(&s, 0, &SaswParams::default()).unwrap();
+    assert!(
+        points.iter().all(|p| p.frequency_hz <= 50.0),
+        "{:?}",
+        points.last()
+    );
+    assert!(points.iter().filter(|p| p.frequency_hz > 20.0).count() > 10);
+    let unmasked = SaswParams {
+        min_coherence: 0.0,
+        ..SaswParams::default()
+    };
+    let all = setup_points(&s, 0, &unmasked).unwrap();
+    assert!(all
+        .iter()
+        .any(|p| p.frequency_hz > 50.0 && p.coherence < 0.5));
+}
+
+/// No impacts, records of different lengths and a filter that keeps nothing are errors.
+#[test]
+fn bad_setups_are_named() {
+    let params = SaswParams::default();
+    let empty = Setup {
+        spacing_m: 2.0,
+        impacts: vec![],
+        sample_rate_hz: RATE_HZ,
+    };
+    assert!(setup_points(&empty, 3, &params)
+        .unwrap_err()
+        .to_string()
+        .contains("set-up 3"));
+    let uneven = Setup {
+        spacing_m: 2.0,
+        impacts: vec![(vec![0.0; 16], vec![0.0; 15])],
+        sample_rate_hz: RATE_HZ,
+    };
+    assert!(setup_points(&uneven, 0, &params).is_err());
+    assert!(combined_curve(&[], &params)
+        .unwrap_err()
+        .to_string()
+        .contains("filters"));
+}

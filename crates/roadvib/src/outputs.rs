@@ -258,6 +258,13 @@ pub const SOIL_SCPT_SUMMARY: OutputKind = OutputKind {
     ],
 };
 
+/// `summary.json` of `roadvib soil sasw`.
+pub const SOIL_SASW_SUMMARY: OutputKind = OutputKind {
+    name: "roadvib-soil-sasw-summary",
+    schema_version: 1,
+    units: &[("f_range_hz", "Hz")],
+};
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -280,6 +287,7 @@ mod tests {
             STOCHASTIC_SUMMARY,
             SOIL_INVERSION_SUMMARY,
             SOIL_SCPT_SUMMARY,
+            SOIL_SASW_SUMMARY,
         ];
         for (i, a) in all.iter().enumerate() {
             assert!(all[i + 1..].iter().all(|b| b.name != a.name));

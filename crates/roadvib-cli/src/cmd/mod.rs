@@ -10,6 +10,7 @@ pub mod run;
 pub mod site;
 pub mod soil;
 pub mod soil_invert;
+pub mod soil_sasw;
 pub mod soil_scpt;
 pub mod sweep;
 pub mod vehicle;

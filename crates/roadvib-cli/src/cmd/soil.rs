@@ -1,5 +1,6 @@
 //! `roadvib soil dispersion`, `roadvib soil green` (report §2.3, §4.4.3, §4.6.1), `roadvib
-//! soil invert` ([`crate::cmd::soil_invert`]) and `roadvib soil scpt` ([`crate::cmd::soil_scpt`]).
+//! soil invert` ([`crate::cmd::soil_invert`]) `roadvib soil scpt` ([`crate::cmd::soil_scpt`]) and
+//! `roadvib soil sasw` ([`crate::cmd::soil_sasw`]).
 
 use crate::output::write_csv;
 use crate::values::{parse_values, Values};
@@ -49,6 +50,14 @@ pub enum SoilCommand {
     /// Writes intervals.csv (depth_top_m, depth_bottom_m, vs_m_s, vp_m_s, poisson_ratio,
     /// delays and correlations), scpt_soil.toml (a [soil] table) and summary.json.
     Scpt(crate::cmd::soil_scpt::ScptArgs),
+    /// The experimental dispersion curve of a SASW test (report §4.4.2–4.4.3): per receiver
+    /// pair, the phase of the cross-spectrum averaged over the impacts, unwrapped, c = 2π f
+    /// d / Δφ, kept where the coherence, the power and the wavelength filter (λ/3 < d < 2λ)
+    /// allow; the set-ups combined per frequency bin with their scatter as σ.
+    ///
+    /// Writes dispersion.csv (f_hz, c_phase_m_s, sigma_m_s: the input of soil invert),
+    /// points.csv and summary.json.
+    Sasw(crate::cmd::soil_sasw::SaswArgs),
 }
 
 /// Arguments of `soil green`.
@@ -99,6 +108,7 @@ pub fn run(command: SoilCommand) -> Result<()> {
         SoilCommand::Green(args) => green(args),
         SoilCommand::Invert(args) => crate::cmd::soil_invert::invert_command(args),
         SoilCommand::Scpt(args) => crate::cmd::soil_scpt::scpt_command(args),
+        SoilCommand::Sasw(args) => crate::cmd::soil_sasw::sasw_command(args),
     }
 }
 

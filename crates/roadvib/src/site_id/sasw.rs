@@ -39,6 +39,8 @@
 //!   systems from spectral analysis of surface waves", Transportation Research Record 852,
 //!   22–31 (1982).
 
+pub mod config;
+
 use super::curve::{DispersionCurve, DispersionPoint};
 use super::error::{check, SiteIdError};
 use num_complex::Complex64;

@@ -63,7 +63,7 @@ pub struct InversionSummary {
     pub misfit_rms_relative: f64,
     /// `V_s30` of the best model \[m/s\] (`None` if it is not defined: a rigid base above 30 m).
     pub vs30_m_s: Option<f64>,
-    /// Models accepted (misfit within the data's uncertainty, [`crate::site_id::invert`]).
+    /// Models accepted (misfit within the data's uncertainty, [`mod@crate::site_id::invert`]).
     pub models_accepted: usize,
     /// The best model's σ-weighted misfit `m`.
     pub misfit_best: f64,

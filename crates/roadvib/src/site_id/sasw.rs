@@ -31,7 +31,8 @@
 //! per bin with a point, the curve's `c` is their mean and `σ` their standard deviation
 //! (the scatter between set-ups and within the bin), or [`SINGLE_POINT_SIGMA_FRACTION`] of
 //! `c` for a bin of one point, and at least 0.1 % of `c` (points that agree exactly would
-//! otherwise weigh infinitely in the misfit). That curve is the input of [`crate::site_id::invert`].
+//! otherwise weigh infinitely in the misfit). That curve is the input of
+//! [`mod@crate::site_id::invert`].
 //!
 //! # References
 //!

@@ -1,7 +1,7 @@
 //! A second, independent route to the axisymmetric Green's functions of a layered soil, for
 //! checks: slow, error-controlled, and sharing no grid code with [`crate::soil::green`].
 //! [`green_2p5d_by_y_transform`] gives the 2.5D ones from the axisymmetric ones, by a route
-//! that shares nothing with [`crate::soil::green_2p5d`].
+//! that shares nothing with [`mod@crate::soil::green_2p5d`].
 //!
 //! # Scheme
 //!

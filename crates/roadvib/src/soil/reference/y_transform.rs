@@ -1,5 +1,5 @@
 //! The 2.5D Green's functions of a vertical point force by a route that shares nothing with
-//! [`crate::soil::green_2p5d`]: the axisymmetric Green's functions ([`axisymmetric_green_complex`])
+//! [`mod@crate::soil::green_2p5d`]: the axisymmetric Green's functions ([`axisymmetric_green_complex`])
 //! on the line `x = const` and their Fourier transform along it by quadrature,
 //!
 //! ```text

@@ -195,7 +195,8 @@ enum Command {
     /// [N s]), axle_loads_summary.json (static loads, peak dynamic loads, warnings) and, with --plot,
     /// axle_loads_time.png and axle_loads_spectrum.png.
     AxleLoads(cmd::axle_loads::AxleLoadsArgs),
-    /// Layered soil: Rayleigh dispersion and Green's functions (report §2.3, §4.4.3).
+    /// Layered soil: Rayleigh dispersion and Green's functions (report §2.3), and the soil from
+    /// site tests: SASW curves, their inversion, SCPT interval velocities (§4.4.2–4.4.3).
     #[command(subcommand)]
     Soil(cmd::soil::SoilCommand),
     /// The site: road–soil interaction and road–free-field transfer functions (report §2.3).

@@ -55,7 +55,7 @@ pub enum SoilCommand {
     /// d / Δφ, kept where the coherence, the power and the wavelength filter (λ/3 < d < 2λ)
     /// allow; the set-ups combined per frequency bin with their scatter as σ.
     ///
-    /// Writes dispersion.csv (f_hz, c_phase_m_s, sigma_m_s: the input of soil invert),
+    /// Writes dispersion.csv (f_hz, c_phase_m_s, sigma_m_s, mode: the input of soil invert),
     /// points.csv and summary.json.
     Sasw(crate::cmd::soil_sasw::SaswArgs),
 }

@@ -16,7 +16,7 @@ pub struct SaswArgs {
     /// bins_per_octave 12) and [[setups]] with spacing_m and files (one per impact; CSV,
     /// MiniSEED or SAC, relative to the configuration).
     config: PathBuf,
-    /// Output folder: dispersion.csv (f_hz, c_phase_m_s, sigma_m_s: the input of soil
+    /// Output folder: dispersion.csv (f_hz, c_phase_m_s, sigma_m_s, mode: the input of soil
     /// invert), points.csv (every kept point of every set-up) and summary.json.
     #[arg(long)]
     out: PathBuf,

@@ -4,7 +4,7 @@
 mod common;
 
 use common::{json, roadvib, scratch, stderr};
-use std::f64::consts::PI;
+use roadvib::fourier::pulses::ricker;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -13,10 +13,7 @@ const RATE_HZ: f64 = 10_000.0;
 /// A CSV record file `t_s,upper,lower` (velocities) of 100 Hz Ricker pulses arriving at
 /// `t1` and `t2` (0.2 s, 10 kHz).
 fn shot_csv(path: &Path, t1: f64, t2: f64) {
-    let ricker = |t: f64, t0: f64| {
-        let a = (PI * 100.0 * (t - t0)).powi(2);
-        (1.0 - 2.0 * a) * (-a).exp()
-    };
+    let ricker = |t: f64, t0: f64| ricker(t, t0, 100.0, 1.0);
     let mut text = String::from("t_s,upper,lower\n");
     for i in 0..2000 {
         let t = i as f64 / RATE_HZ;

@@ -22,7 +22,7 @@
 //! `frequency slowness` (Hz, s/m) separated by spaces or tabs. Phase slowness is assumed
 //! (`gpdc -group` writes group slowness, which this reader cannot tell apart).
 
-use super::error::{check, io, SiteIdError};
+use super::error::{check, in_file, io, SiteIdError};
 use std::path::Path;
 
 /// The standard deviation taken for points without one, as a fraction of their phase
@@ -321,26 +321,6 @@ impl DispersionCurve {
             );
         }
         out
-    }
-}
-
-fn in_file(file: &str, e: SiteIdError) -> SiteIdError {
-    match e {
-        SiteIdError::OutOfRange {
-            key,
-            value,
-            allowed,
-        } => SiteIdError::OutOfRange {
-            key: format!("{file}: {key}"),
-            value,
-            allowed,
-        },
-        SiteIdError::TooFew { what, count, min } => SiteIdError::TooFew {
-            what: format!("{file}: {what}"),
-            count,
-            min,
-        },
-        other => other,
     }
 }
 

@@ -103,3 +103,24 @@ pub(crate) fn io(file: &std::path::Path, e: impl std::fmt::Display) -> SiteIdErr
         message: e.to_string(),
     }
 }
+
+/// `e` with `file` in front of the key or count it names.
+pub(crate) fn in_file(file: &str, e: SiteIdError) -> SiteIdError {
+    match e {
+        SiteIdError::OutOfRange {
+            key,
+            value,
+            allowed,
+        } => SiteIdError::OutOfRange {
+            key: format!("{file}: {key}"),
+            value,
+            allowed,
+        },
+        SiteIdError::TooFew { what, count, min } => SiteIdError::TooFew {
+            what: format!("{file}: {what}"),
+            count,
+            min,
+        },
+        other => other,
+    }
+}

@@ -22,6 +22,7 @@
 //! Units are SI; velocities in m/s, depths positive down from the surface.
 
 pub mod bounds;
+mod config_files;
 pub mod curve;
 pub mod effective;
 pub mod error;

@@ -11,8 +11,9 @@
 //! G₁₂ = Σ conj(U₁) U₂,   G₁₁ = Σ |U₁|²,   G₂₂ = Σ |U₂|²,   γ² = |G₁₂|² / (G₁₁ G₂₂)
 //! ```
 //!
-//! give the phase difference `Δφ(f) = −arg G₁₂` (a delay `τ` is `e^{−iωτ}`), unwrapped from
-//! the lowest frequency up (jumps of more than π taken as 2π), and the phase velocity
+//! ([`crate::fourier::forward_real`]; a record of odd length loses its last sample) give the
+//! phase difference `Δφ(f) = −arg G₁₂` (a delay `τ` is `e^{−iωτ}`), unwrapped from the
+//! lowest frequency up (jumps of more than π taken as 2π), and the phase velocity
 //!
 //! ```text
 //! c(f) = 2π f d / Δφ(f)
@@ -43,9 +44,10 @@
 pub mod config;
 
 use super::curve::{DispersionCurve, DispersionPoint};
+use super::effective::unwrap_towards;
 use super::error::{check, SiteIdError};
+use crate::fourier::{forward_real, Signal, TimeGrid};
 use num_complex::Complex64;
-use rustfft::FftPlanner;
 use std::f64::consts::PI;
 
 /// `σ` of a bin holding a single point, as a fraction of its `c` (the inversion's own default
@@ -194,18 +196,30 @@ pub fn setup_points(
             ),
         });
     }
-    let fft = FftPlanner::new().plan_fft_forward(n);
+    let n = n - n % 2;
+    let grid =
+        TimeGrid::new(n, 1.0 / setup.sample_rate_hz, 0.0).map_err(|e| SiteIdError::Records {
+            context: at.clone(),
+            message: e.to_string(),
+        })?;
     let spectrum = |x: &[f64]| {
-        let mut buffer: Vec<Complex64> = x.iter().map(|&v| Complex64::new(v, 0.0)).collect();
-        fft.process(&mut buffer);
-        buffer
+        let signal = Signal {
+            grid,
+            values: x[..n].to_vec(),
+        };
+        forward_real(&signal)
+            .map(|s| s.values)
+            .map_err(|e| SiteIdError::Records {
+                context: at.clone(),
+                message: e.to_string(),
+            })
     };
     let n_f = n / 2 + 1;
     let mut g12 = vec![Complex64::new(0.0, 0.0); n_f];
     let mut g11 = vec![0.0; n_f];
     let mut g22 = vec![0.0; n_f];
     for (near, far) in &setup.impacts {
-        let (u1, u2) = (spectrum(near), spectrum(far));
+        let (u1, u2) = (spectrum(near)?, spectrum(far)?);
         for m in 0..n_f {
             g12[m] += u1[m].conj() * u2[m];
             g11[m] += u1[m].norm_sqr();
@@ -217,14 +231,9 @@ pub fn setup_points(
     let (floor_1, floor_2) = (floor(&g11), floor(&g22));
     let d = setup.spacing_m;
     let mut points = Vec::new();
-    let mut unwrapped = 0.0;
-    let mut previous = 0.0;
+    let mut unwrapped = 0.0; // Δφ(0) = 0
     for m in 1..n_f {
-        let phase = -g12[m].arg();
-        let mut step = phase - previous;
-        step -= 2.0 * PI * (step / (2.0 * PI)).round();
-        unwrapped += step;
-        previous = phase;
+        unwrapped = unwrap_towards(-g12[m].arg(), unwrapped);
         let f = m as f64 * df;
         let denominator = g11[m] * g22[m];
         let coherence = if denominator > 0.0 {

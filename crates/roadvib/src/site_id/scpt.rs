@@ -266,11 +266,11 @@ pub fn profile_intervals(intervals: &[Interval]) -> Vec<ProfileInterval> {
     let mut sorted = intervals.to_vec();
     sorted.sort_by(|a, b| a.depth_top_m.total_cmp(&b.depth_top_m));
     for i in sorted {
-        let same = out
-            .iter_mut()
-            .find(|p| p.depth_top_m == i.depth_top_m && p.depth_bottom_m == i.depth_bottom_m);
-        let p = match same {
-            Some(p) => p,
+        let same = |p: &ProfileInterval| {
+            p.depth_top_m == i.depth_top_m && p.depth_bottom_m == i.depth_bottom_m
+        };
+        let index = match out.iter().position(same) {
+            Some(index) => index,
             None => {
                 out.push(ProfileInterval {
                     depth_top_m: i.depth_top_m,
@@ -278,9 +278,10 @@ pub fn profile_intervals(intervals: &[Interval]) -> Vec<ProfileInterval> {
                     vs_m_s: None,
                     vp_m_s: None,
                 });
-                out.last_mut().expect("just pushed")
+                out.len() - 1
             }
         };
+        let p = &mut out[index];
         match i.wave {
             Wave::S => p.vs_m_s = Some(i.velocity_m_s),
             Wave::P => p.vp_m_s = Some(i.velocity_m_s),
@@ -300,16 +301,8 @@ pub fn layered_model(
     density_kg_m3: f64,
     damping_ratio: f64,
 ) -> Result<SoilProfile, SiteIdError> {
-    if intervals.is_empty() {
-        return Err(SiteIdError::TooFew {
-            what: "SCPT intervals with a shear velocity".into(),
-            count: 0,
-            min: 1,
-        });
-    }
     let mut layers = Vec::new();
     let mut top_m = 0.0;
-    let mut last = None;
     for p in intervals {
         let Some(vs) = p.vs_m_s else {
             return Err(SiteIdError::TooFew {
@@ -327,7 +320,6 @@ pub fn layered_model(
         let vp = p
             .vp_m_s
             .unwrap_or_else(|| super::bounds::cp_from_poisson(vs, default_poisson_ratio));
-        last = Some((vs, vp));
         layers.push(Layer {
             thickness_m: p.depth_bottom_m - top_m,
             density_kg_m3,
@@ -338,14 +330,20 @@ pub fn layered_model(
         });
         top_m = p.depth_bottom_m;
     }
-    layers.pop();
-    let (cs_m_s, cp_m_s) = last.expect("one interval at least");
+    // The deepest interval's material continues down as the half-space.
+    let Some(deepest) = layers.pop() else {
+        return Err(SiteIdError::TooFew {
+            what: "SCPT intervals with a shear velocity".into(),
+            count: 0,
+            min: 1,
+        });
+    };
     SoilProfile::new(
         layers,
         Base::Halfspace(Halfspace {
             density_kg_m3,
-            cs_m_s,
-            cp_m_s,
+            cs_m_s: deepest.cs_m_s,
+            cp_m_s: deepest.cp_m_s,
             beta_s: damping_ratio,
             beta_p: damping_ratio,
         }),

@@ -23,7 +23,8 @@
 use super::{SaswParams, Setup};
 use crate::measure::csv::CsvOptions;
 use crate::measure::{config::read_records, Quantity};
-use crate::site_id::error::{check, io, SiteIdError};
+use crate::site_id::config_files::{find_channel, read_toml, scaled_samples};
+use crate::site_id::error::{check, in_file, SiteIdError};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -77,12 +78,7 @@ pub struct SaswConfig {
 impl SaswConfig {
     /// Reads the configuration at `path` and its record files.
     pub fn from_path(path: &Path) -> Result<Self, SiteIdError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| io(path, e))?;
-        let raw: RawSaswConfig = toml::from_str(&text).map_err(|e| SiteIdError::Config {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
+        let (raw, file): (RawSaswConfig, _) = read_toml(path)?;
         let d = SaswParams::default();
         let params = SaswParams {
             min_coherence: raw.min_coherence.unwrap_or(d.min_coherence),
@@ -97,18 +93,7 @@ impl SaswConfig {
             f_max_hz: raw.f_max_hz.unwrap_or(d.f_max_hz),
             bins_per_octave: raw.bins_per_octave.unwrap_or(d.bins_per_octave),
         };
-        params.validate().map_err(|e| match e {
-            SiteIdError::OutOfRange {
-                key,
-                value,
-                allowed,
-            } => SiteIdError::OutOfRange {
-                key: format!("{file}: {key}"),
-                value,
-                allowed,
-            },
-            other => other,
-        })?;
+        params.validate().map_err(|e| in_file(&file, e))?;
         if raw.setups.is_empty() {
             return Err(SiteIdError::TooFew {
                 what: format!("{file}: [[setups]]"),
@@ -140,40 +125,28 @@ impl SaswConfig {
                 });
             }
             let mut impacts = Vec::with_capacity(s.files.len());
-            let mut rate = None;
-            for f in &s.files {
+            let mut sample_rate_hz = f64::NAN;
+            for (j, f) in s.files.iter().enumerate() {
                 let records = read_records(&base.join(f), &csv)?;
-                let find = |name: &str| {
-                    records
-                        .iter()
-                        .find(|r| r.channel.name == name)
-                        .ok_or_else(|| SiteIdError::UnknownChannel {
-                            context: format!("{at} ({})", f.display()),
-                            channel: name.into(),
-                            available: records
-                                .iter()
-                                .map(|r| r.channel.name.as_str())
-                                .collect::<Vec<_>>()
-                                .join(", "),
-                        })
-                };
-                let (a, b) = (find(near)?, find(far)?);
-                let r = a.channel.sample_rate_hz;
-                if b.channel.sample_rate_hz != r || *rate.get_or_insert(r) != r {
+                let context = format!("{at} ({})", f.display());
+                let near = find_channel(&records, near, &context)?;
+                let far = find_channel(&records, far, &context)?;
+                let rate = near.channel.sample_rate_hz;
+                if j == 0 {
+                    sample_rate_hz = rate;
+                }
+                if far.channel.sample_rate_hz != rate || rate != sample_rate_hz {
                     return Err(SiteIdError::Records {
-                        context: format!("{at} ({})", f.display()),
+                        context,
                         message: "the records of a set-up must share one sample rate".into(),
                     });
                 }
-                impacts.push((
-                    a.values.iter().map(|v| v * a.channel.scale).collect(),
-                    b.values.iter().map(|v| v * b.channel.scale).collect(),
-                ));
+                impacts.push((scaled_samples(near), scaled_samples(far)));
             }
             setups.push(Setup {
                 spacing_m: s.spacing_m,
                 impacts,
-                sample_rate_hz: rate.expect("one file at least"),
+                sample_rate_hz,
             });
         }
         Ok(Self { params, setups })

@@ -1,4 +1,5 @@
 use super::*;
+use rustfft::FftPlanner;
 
 /// disba's fundamental-mode curve of the two-layer profile (1.5 m at 120 m/s, 3 m at 200 m/s
 /// over 350 m/s; `tests/data/inversion_targets.csv`), 4–80 Hz.

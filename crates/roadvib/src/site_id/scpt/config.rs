@@ -27,7 +27,8 @@
 use super::{DelayMethod, Shot, Wave, DEFAULT_ARRIVAL_FRACTION};
 use crate::measure::csv::CsvOptions;
 use crate::measure::{config::read_records, Quantity};
-use crate::site_id::error::{check, io, SiteIdError};
+use crate::site_id::config_files::{find_channel, read_toml, scaled_samples};
+use crate::site_id::error::{check, SiteIdError};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -95,12 +96,7 @@ pub struct ScptConfig {
 impl ScptConfig {
     /// Reads the configuration at `path` and its record files.
     pub fn from_path(path: &Path) -> Result<Self, SiteIdError> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| io(path, e))?;
-        let raw: RawScptConfig = toml::from_str(&text).map_err(|e| SiteIdError::Config {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
+        let (raw, file): (RawScptConfig, _) = read_toml(path)?;
         let base = path.parent().unwrap_or(Path::new("."));
         let key = |k: &str| format!("{file}: {k}");
         check(
@@ -186,26 +182,14 @@ impl ScptConfig {
                 }
             };
             let records = read_records(&base.join(&s.file), &csv)?;
-            let find = |name: &str| {
-                records
-                    .iter()
-                    .find(|r| r.channel.name == name)
-                    .ok_or_else(|| SiteIdError::UnknownChannel {
-                        context: format!("{at} ({})", s.file.display()),
-                        channel: name.into(),
-                        available: records
-                            .iter()
-                            .map(|r| r.channel.name.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", "),
-                    })
-            };
-            let (u, l) = (find(upper)?, find(lower)?);
+            let context = format!("{at} ({})", s.file.display());
+            let u = find_channel(&records, upper, &context)?;
+            let l = find_channel(&records, lower, &context)?;
             if u.channel.sample_rate_hz != l.channel.sample_rate_hz
                 || u.channel.start_time_s != l.channel.start_time_s
             {
                 return Err(SiteIdError::Records {
-                    context: format!("{at} ({})", s.file.display()),
+                    context,
                     message:
                         "the two geophones' records have different sample rates or start times"
                             .into(),
@@ -215,8 +199,8 @@ impl ScptConfig {
                 depth_upper_m: s.depth_m,
                 depth_lower_m: s.depth_m + spacing,
                 wave,
-                upper: u.values.iter().map(|v| v * u.channel.scale).collect(),
-                lower: l.values.iter().map(|v| v * l.channel.scale).collect(),
+                upper: scaled_samples(u),
+                lower: scaled_samples(l),
                 sample_rate_hz: u.channel.sample_rate_hz,
             });
         }

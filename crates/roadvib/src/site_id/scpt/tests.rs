@@ -1,11 +1,5 @@
 use super::*;
-use std::f64::consts::PI;
-
-/// A Ricker wavelet of peak frequency `fc` arriving at `t0`, scaled by `amplitude`.
-fn ricker(t: f64, t0: f64, fc: f64, amplitude: f64) -> f64 {
-    let a = (PI * fc * (t - t0)).powi(2);
-    amplitude * (1.0 - 2.0 * a) * (-a).exp()
-}
+use crate::fourier::pulses::ricker;
 
 /// Records of 0.2 s at `rate` of a 100 Hz Ricker pulse arriving at `t1` and `t2` (geometric
 /// spreading 1/R), plus a deterministic pseudo-random noise of relative level `noise`.

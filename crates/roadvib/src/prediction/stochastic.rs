@@ -11,6 +11,7 @@ use crate::fourier::TimeGrid;
 use crate::geometry::Receiver;
 use crate::profile::{ProfileConfig, Unevenness};
 use crate::progress::Observer;
+use crate::response::quantiles::{Quantiles, QuantilesXyz};
 use crate::response::{band_range, band_spectrum, ThirdOctaveBand};
 use crate::scenario::{ComputationMethod, Scenario, SiteScenario, SourceScenario};
 use crate::stochastic::{
@@ -105,28 +106,6 @@ pub struct StochasticPrediction {
     pub site_from_store: bool,
     /// Stage timings (`synthesis_s`: the statistics).
     pub timings: StageTimings,
-}
-
-/// Quantiles of a receiver's PPV.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Quantiles {
-    /// 5 %.
-    pub p05: f64,
-    /// 50 %.
-    pub p50: f64,
-    /// 95 %.
-    pub p95: f64,
-}
-
-/// Per component.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct QuantilesXyz {
-    /// Across the road.
-    pub x: Quantiles,
-    /// Along the road.
-    pub y: Quantiles,
-    /// Up.
-    pub z: Quantiles,
 }
 
 /// One-third-octave RMS spectra of a receiver.

@@ -65,7 +65,7 @@ impl Quantiles {
 
 /// [`Quantiles`] of the three components of a vector quantity.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct XyzQuantiles {
+pub struct QuantilesXyz {
     /// Across the road.
     pub x: Quantiles,
     /// Along the road.

@@ -7,7 +7,7 @@ use roadvib::scenario::{Scenario, ScenarioErrorKind};
 use std::collections::BTreeSet;
 
 /// Each table (as the doc writes it) and a document that puts a probe key into it.
-const PROBES: [(&str, &str); 15] = [
+const PROBES: [(&str, &str); 18] = [
     ("vehicle", "[vehicle]\nzz_probe = 1\n"),
     ("vehicle.axles[]", "[vehicle]\naxles = [{ zz_probe = 1 }]\n"),
     ("profile", "[profile]\nzz_probe = 1\n"),
@@ -17,6 +17,15 @@ const PROBES: [(&str, &str); 15] = [
     ("soil", "[soil]\nzz_probe = 1\n"),
     ("soil.layers[]", "[[soil.layers]]\nzz_probe = 1\n"),
     ("soil.halfspace", "[soil.halfspace]\nzz_probe = 1\n"),
+    ("soil.uncertainty", "[soil.uncertainty]\nzz_probe = 1\n"),
+    (
+        "soil.uncertainty.layers[]",
+        "[[soil.uncertainty.layers]]\nzz_probe = 1\n",
+    ),
+    (
+        "soil.uncertainty.halfspace",
+        "[soil.uncertainty.halfspace]\nzz_probe = 1\n",
+    ),
     ("receivers", "[receivers]\nzz_probe = 1\n"),
     (
         "receivers.points[]",

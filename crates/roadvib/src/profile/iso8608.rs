@@ -283,7 +283,7 @@ impl Iso8608Roughness {
 }
 
 /// Two independent standard normal numbers by the Box–Muller transform.
-fn standard_normal_pair(rng: &mut ChaCha8Rng) -> (f64, f64) {
+pub(crate) fn standard_normal_pair(rng: &mut ChaCha8Rng) -> (f64, f64) {
     let u1: f64 = 1.0 - rng.random::<f64>(); // in (0, 1]: ln is finite
     let u2: f64 = rng.random::<f64>();
     let r = (-2.0 * u1.ln()).sqrt();

@@ -34,6 +34,7 @@ use crate::profile::raw::RawProfile;
 use crate::profile::ProfileError;
 use crate::road::raw::{RawRoad, RawRoadError};
 use crate::road::RoadSection;
+use crate::soil::uncertainty::UncertaintyError;
 use crate::soil::{RawSoil, SoilError, SoilProfile};
 use crate::vehicle::raw::RawVehicle;
 use crate::vehicle::VehicleError;
@@ -164,6 +165,34 @@ pub enum ScenarioErrorKind {
     /// `[soil] trrl_s` or `trrl_n` is out of range.
     #[error("{0}")]
     Trrl(EmpiricalError),
+    /// `[soil] ensemble` or `[soil.uncertainty]` is invalid.
+    #[error("{0}")]
+    SoilUncertainty(UncertaintyError),
+    /// The folder of `[soil] ensemble = "DIR"` cannot be listed or holds no soil file.
+    #[error("soil.ensemble: cannot take the members from {}: {cause}", folder.display())]
+    EnsembleFolder {
+        /// The folder.
+        folder: PathBuf,
+        /// Why.
+        cause: String,
+    },
+    /// `[soil] ensemble` has too few or too many members.
+    #[error(
+        "soil.ensemble has {count} member(s): give 2 … {} soil files",
+        crate::soil::uncertainty::MAX_MEMBERS
+    )]
+    EnsembleSize {
+        /// Members found.
+        count: usize,
+    },
+    /// A member file of `[soil] ensemble` cannot be read as a `[soil]` file.
+    #[error("{key}: {cause}")]
+    EnsembleFile {
+        /// `soil.ensemble[i]`.
+        key: String,
+        /// The member file's error (it names the file).
+        cause: Box<ScenarioError>,
+    },
 }
 
 fn read(path: &Path) -> Result<Vec<u8>, ScenarioError> {
@@ -255,7 +284,7 @@ impl Scenario {
         let mut inputs = vec![InputFile::of_bytes("scenario", file, bytes)];
         let raw: RawScenario = parse(utf8(bytes, file)?, file)?;
         let mut source = source::validate(&raw, base_dir, file, &mut inputs)?;
-        let mut site = site::validate(&raw, file)?;
+        let mut site = site::validate(&raw, base_dir, file, &mut inputs)?;
         if raw.computation.is_none_or(|c| c.n_samples.is_none()) {
             let n = auto_grid::auto_n_samples(&source, &site)?;
             let grid = crate::fourier::TimeGrid::centred(n, source.grid.dt_s).map_err(|cause| {
@@ -401,8 +430,16 @@ pub(crate) fn read_table<T: for<'de> Deserialize<'de>>(
     path: &Path,
     name: &'static str,
 ) -> Result<T, ScenarioError> {
-    let bytes = read(path)?;
-    let mut doc: toml::Table = parse(utf8(&bytes, path)?, path)?;
+    read_table_bytes(&read(path)?, path, name)
+}
+
+/// [`read_table`] of the bytes read from `path`.
+pub(crate) fn read_table_bytes<T: for<'de> Deserialize<'de>>(
+    bytes: &[u8],
+    path: &Path,
+    name: &'static str,
+) -> Result<T, ScenarioError> {
+    let mut doc: toml::Table = parse(utf8(bytes, path)?, path)?;
     let value = doc
         .remove(name)
         .ok_or_else(|| ScenarioError::new(path, ScenarioErrorKind::MissingTable { table: name }))?;

@@ -14,12 +14,15 @@
 //! invariant along `y`), so a site is computed on its distinct `(x, depth)`
 //! ([`SiteScenario::section_points`]) and a grid costs its distinct `x` values, not its points.
 
-use super::{parse, read, utf8, RawScenario, ScenarioError, ScenarioErrorKind};
+use super::{parse, read, utf8, InputFile, RawScenario, ScenarioError, ScenarioErrorKind};
 use crate::empirical::TrrlSoil;
 use crate::fourier::TimeGrid;
 use crate::geometry::Receiver;
 use crate::road::RoadSection;
-use crate::soil::SoilProfile;
+use crate::soil::uncertainty::{
+    RawSoilEnsemble, SoilMember, SoilUncertainty, UncertaintyError, UncertaintySource,
+};
+use crate::soil::{RawSoil, SoilProfile};
 use crate::transfer::{SiteSoil, TransferGridParams, TransferRequest};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -360,8 +363,12 @@ impl RawReceivers {
 /// A validated site: what the transfer functions depend on.
 #[derive(Debug, Clone)]
 pub struct SiteScenario {
-    /// The soil.
+    /// The soil: the nominal profile (with `[soil] ensemble` and no profile of its own, the
+    /// ensemble's first member).
     pub soil: SoilProfile,
+    /// The soil's uncertainty (`[soil] ensemble` or `[soil.uncertainty]`), if given: the
+    /// members a [`crate::prediction::predict_soil_ensemble`] runs on.
+    pub soil_uncertainty: Option<SoilUncertainty>,
     /// The road section.
     pub road: RoadSection,
     /// The receivers.
@@ -402,7 +409,12 @@ impl SiteScenario {
         if auto && raw.vehicle.is_some() && raw.profile.is_some() {
             return Ok(super::Scenario::from_path(path)?.site);
         }
-        validate(&raw, path)
+        validate(
+            &raw,
+            path.parent().unwrap_or(Path::new(".")),
+            path,
+            &mut Vec::new(),
+        )
     }
 
     /// The request for this site's transfer functions at its [`Self::section_points`] (the
@@ -490,8 +502,139 @@ pub fn section_points(receivers: &[Receiver]) -> Vec<Receiver> {
     out
 }
 
-/// Validates the site tables of `raw` (read from `file`).
-pub(super) fn validate(raw: &RawScenario, file: &Path) -> Result<SiteScenario, ScenarioError> {
+/// The members of `[soil] ensemble`: the files listed (relative to `base_dir`), or every
+/// `*.toml` of the folder in name order, each read as a `[soil]` file and added to `inputs`.
+fn ensemble_members(
+    ensemble: &RawSoilEnsemble,
+    base_dir: &Path,
+    file: &Path,
+    inputs: &mut Vec<InputFile>,
+) -> Result<Vec<SoilMember>, ScenarioError> {
+    let error = |kind| ScenarioError::new(file, kind);
+    let listed: Vec<(String, PathBuf, f64)> = match ensemble {
+        RawSoilEnsemble::Folder(folder) => {
+            let dir = base_dir.join(folder);
+            let entries = std::fs::read_dir(&dir).map_err(|cause| {
+                error(ScenarioErrorKind::EnsembleFolder {
+                    folder: dir.clone(),
+                    cause: cause.to_string(),
+                })
+            })?;
+            let mut files: Vec<PathBuf> = entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.is_file() && p.extension().is_some_and(|x| x == "toml"))
+                .collect();
+            files.sort();
+            if files.is_empty() {
+                return Err(error(ScenarioErrorKind::EnsembleFolder {
+                    folder: dir,
+                    cause: "it holds no *.toml file".into(),
+                }));
+            }
+            files
+                .into_iter()
+                .enumerate()
+                .map(|(i, p)| (format!("soil.ensemble[{i}]"), p, 1.0))
+                .collect()
+        }
+        RawSoilEnsemble::Files(list) => {
+            let mut out = Vec::new();
+            for (i, f) in list.iter().enumerate() {
+                let weight = f.weight.unwrap_or(1.0);
+                if !(weight.is_finite() && weight > 0.0) {
+                    return Err(error(ScenarioErrorKind::SoilUncertainty(
+                        UncertaintyError::BadValue {
+                            key: format!("soil.ensemble[{i}].weight"),
+                            value: weight,
+                            allowed: "finite and > 0",
+                        },
+                    )));
+                }
+                out.push((
+                    format!("soil.ensemble[{i}]"),
+                    base_dir.join(&f.file),
+                    weight,
+                ));
+            }
+            out
+        }
+    };
+    if !(2..=crate::soil::uncertainty::MAX_MEMBERS).contains(&listed.len()) {
+        return Err(error(ScenarioErrorKind::EnsembleSize {
+            count: listed.len(),
+        }));
+    }
+    listed
+        .into_iter()
+        .map(|(key, path, weight)| {
+            let member_error = |cause: ScenarioError| {
+                error(ScenarioErrorKind::EnsembleFile {
+                    key: key.clone(),
+                    cause: Box::new(cause),
+                })
+            };
+            let bytes = read(&path).map_err(member_error)?;
+            let raw: RawSoil =
+                super::read_table_bytes(&bytes, &path, "soil").map_err(member_error)?;
+            let soil = SoilProfile::try_from(raw)
+                .map_err(|c| member_error(ScenarioError::new(&path, ScenarioErrorKind::Soil(c))))?;
+            inputs.push(InputFile::of_bytes(&key, &path, &bytes));
+            Ok(SoilMember {
+                label: path
+                    .file_name()
+                    .map_or(key.clone(), |n| n.to_string_lossy().into_owned()),
+                weight,
+                soil,
+            })
+        })
+        .collect()
+}
+
+/// The nominal soil and its uncertainty of the `[soil]` table `raw_soil`.
+fn soil_and_uncertainty(
+    raw_soil: RawSoil,
+    base_dir: &Path,
+    file: &Path,
+    inputs: &mut Vec<InputFile>,
+) -> Result<(SoilProfile, Option<SoilUncertainty>), ScenarioError> {
+    let error = |kind| ScenarioError::new(file, kind);
+    let uncertain = |e| error(ScenarioErrorKind::SoilUncertainty(e));
+    match (&raw_soil.ensemble, &raw_soil.uncertainty) {
+        (Some(_), Some(_)) => Err(uncertain(UncertaintyError::Both)),
+        (Some(ensemble), None) => {
+            let members = ensemble_members(ensemble, base_dir, file, inputs)?;
+            let soil = if raw_soil.has_no_profile() {
+                members[0].soil.clone()
+            } else {
+                SoilProfile::try_from(raw_soil.clone())
+                    .map_err(|c| error(ScenarioErrorKind::Soil(c)))?
+            };
+            let source = UncertaintySource::Ensemble;
+            Ok((soil, Some(SoilUncertainty { source, members })))
+        }
+        (None, parametric) => {
+            let soil = SoilProfile::try_from(raw_soil.clone())
+                .map_err(|c| error(ScenarioErrorKind::Soil(c)))?;
+            let uncertainty = match parametric {
+                None => None,
+                Some(p) => Some(SoilUncertainty {
+                    members: p.sample(&soil).map_err(uncertain)?,
+                    source: UncertaintySource::Parametric(p.clone()),
+                }),
+            };
+            Ok((soil, uncertainty))
+        }
+    }
+}
+
+/// Validates the site tables of `raw` (read from `file`; files it references are resolved
+/// against `base_dir` and added to `inputs`).
+pub(super) fn validate(
+    raw: &RawScenario,
+    base_dir: &Path,
+    file: &Path,
+    inputs: &mut Vec<InputFile>,
+) -> Result<SiteScenario, ScenarioError> {
     let error = |kind| ScenarioError::new(file, kind);
     let missing = |table| error(ScenarioErrorKind::MissingTable { table });
     let raw_soil = raw.soil.clone().ok_or_else(|| missing("soil"))?;
@@ -501,7 +644,7 @@ pub(super) fn validate(raw: &RawScenario, file: &Path) -> Result<SiteScenario, S
         raw_soil.trrl_n.unwrap_or(default_trrl.n),
     )
     .map_err(|c| error(ScenarioErrorKind::Trrl(c)))?;
-    let soil = SoilProfile::try_from(raw_soil).map_err(|c| error(ScenarioErrorKind::Soil(c)))?;
+    let (soil, soil_uncertainty) = soil_and_uncertainty(raw_soil, base_dir, file, inputs)?;
     let road = RoadSection::try_from(raw.road.clone().ok_or_else(|| missing("road"))?)
         .map_err(|c| error(ScenarioErrorKind::Road(c)))?;
     let (receivers, receiver_grid) = raw
@@ -538,6 +681,7 @@ pub(super) fn validate(raw: &RawScenario, file: &Path) -> Result<SiteScenario, S
     };
     Ok(SiteScenario {
         soil,
+        soil_uncertainty,
         road,
         section_points: section_points(&receivers),
         receivers,

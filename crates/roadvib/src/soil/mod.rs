@@ -14,6 +14,7 @@
 //! - [`grid`]: wavenumber quadrature grids and the static asymptote of the kernel.
 //! - [`green`]: axisymmetric Green's functions `u_z(r, ω)`, `u_r(r, ω)`.
 //! - [`green_2p5d`](mod@green_2p5d): the 2.5D Green's functions `ũ_zi(x, k_y, ω)` of eqs. (2.32)–(2.33).
+//! - [`uncertainty`]: the soil as an ensemble of profiles, read or drawn from distributions.
 
 mod block;
 pub mod dispersion;
@@ -33,6 +34,7 @@ pub mod reference;
 mod roots;
 pub mod stiffness;
 pub mod tabulated;
+pub mod uncertainty;
 
 pub use dispersion::{
     fundamental_rayleigh_dispersion, rayleigh_dispersion, rayleigh_velocity_halfspace, Dispersion,

@@ -81,6 +81,21 @@ pub struct RawSoil {
     /// The attenuation exponent `n` of the TRRL formula (default as `trrl_s`).
     #[serde(default)]
     pub trrl_n: Option<f64>,
+    /// `ensemble = "DIR"` or a list of files: the soil as an ensemble of profiles
+    /// ([`super::uncertainty`]); read by the scenario, ignored in a soil file.
+    #[serde(default)]
+    pub ensemble: Option<super::uncertainty::RawSoilEnsemble>,
+    /// `[soil.uncertainty]`: distributions of the layers' parameters around the profile.
+    #[serde(default)]
+    pub uncertainty: Option<super::uncertainty::ParametricSoil>,
+}
+
+impl RawSoil {
+    /// Whether the table describes no profile of its own (no layer, no base): an ensemble's
+    /// scenario may leave the profile to its members.
+    pub fn has_no_profile(&self) -> bool {
+        self.layers.is_empty() && self.halfspace.is_none() && self.rigid_base.is_none()
+    }
 }
 
 impl TryFrom<RawSoil> for SoilProfile {

@@ -476,6 +476,7 @@ fn progress_reports_each_frequency_once_and_changes_nothing() {
     use std::sync::Mutex;
     let site = SiteScenario {
         soil: SoilProfile::report_homogeneous(),
+        soil_uncertainty: None,
         road: report_road(),
         receivers: vec![Receiver::surface(8.0)],
         section_points: vec![Receiver::surface(8.0)],

@@ -2,12 +2,13 @@
 //! stages), and its message is the module's, which names the file, key or parameter and the
 //! value at fault and what is allowed.
 
+use crate::assess::AssessError;
 use crate::empirical::EmpiricalError;
 use crate::fourier::filter::FilterError;
 use crate::fourier::FourierError;
 use crate::interaction::InteractionError;
 use crate::moving_load::MovingLoadError;
-use crate::prediction::PredictionError;
+use crate::prediction::{PredictionError, SoilEnsembleError};
 use crate::profile::ProfileError;
 use crate::response::ResponseError;
 use crate::road::raw::RawRoadError;
@@ -87,4 +88,10 @@ pub enum Error {
     /// Soil identification.
     #[error(transparent)]
     SiteId(#[from] SiteIdError),
+    /// The assessment against the standards.
+    #[error(transparent)]
+    Assess(#[from] AssessError),
+    /// The prediction over the soil's uncertainty.
+    #[error(transparent)]
+    SoilEnsemble(#[from] SoilEnsembleError),
 }

@@ -265,6 +265,24 @@ pub const SOIL_SASW_SUMMARY: OutputKind = OutputKind {
     units: &[("f_range_hz", "Hz")],
 };
 
+/// `soil_ensemble_summary.json` of `roadvib run` with `[soil] ensemble` or
+/// `[soil.uncertainty]` ([`crate::prediction::SoilReceiverSummary`]).
+pub const SOIL_ENSEMBLE_SUMMARY: OutputKind = OutputKind {
+    name: "roadvib-soil-ensemble-summary",
+    schema_version: 1,
+    units: &[
+        ("x_m", "m"),
+        ("y_m", "m"),
+        ("depth_m", "m"),
+        ("ppv_quantiles_m_s", "m/s"),
+        ("ppv_vector_quantiles_m_s", "m/s"),
+        ("ppv_quantile_intervals_m_s", "m/s"),
+        ("speed_m_s", "m/s"),
+        ("dt_s", "s"),
+        ("timings_s", "s"),
+    ],
+};
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -288,6 +306,7 @@ mod tests {
             SOIL_INVERSION_SUMMARY,
             SOIL_SCPT_SUMMARY,
             SOIL_SASW_SUMMARY,
+            SOIL_ENSEMBLE_SUMMARY,
         ];
         for (i, a) in all.iter().enumerate() {
             assert!(all[i + 1..].iter().all(|b| b.name != a.name));

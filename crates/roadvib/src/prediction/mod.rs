@@ -11,14 +11,21 @@
 //! chosen for.
 
 pub mod plan;
+mod soil_ensemble;
 mod stochastic;
 mod summary;
 
+pub use crate::response::quantiles::{Quantiles, QuantilesXyz};
 pub use plan::{plan, CostEstimate, Plan, PlanError, PlanOptions, PlanWarning};
+pub use soil_ensemble::{
+    predict_soil_ensemble, AssessmentSpread, MemberOutcome, QuantileIntervals,
+    QuantileIntervalsXyz, SoilEnsembleError, SoilEnsembleOptions, SoilEnsemblePrediction,
+    SoilReceiverSummary, INTERVAL_Z,
+};
 pub use stochastic::{
     predict_monte_carlo, predict_statistics, predict_stochastic, random_road_psd, BandsXyz,
-    PeakEstimate, Quantiles, QuantilesXyz, StochasticMethod, StochasticOptions,
-    StochasticPrediction, StochasticReceiverSummary, IMAGE_DISTANCE_FACTOR,
+    PeakEstimate, StochasticMethod, StochasticOptions, StochasticPrediction,
+    StochasticReceiverSummary, IMAGE_DISTANCE_FACTOR,
 };
 pub use summary::{ReceiverSummary, Xyz};
 

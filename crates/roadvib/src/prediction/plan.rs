@@ -165,6 +165,9 @@ pub struct CostEstimate {
     pub kx_terms: u64,
     /// Memory.
     pub memory: MemoryEstimate,
+    /// Sites to compute: the soil's members (1 without a soil ensemble), one after another,
+    /// each costing about the counts above (of the nominal soil).
+    pub soil_members: usize,
 }
 
 /// Bytes as a person reads them.
@@ -188,7 +191,15 @@ impl fmt::Display for CostEstimate {
             self.bem_solves,
             self.kx_terms as f64,
             human_bytes(self.memory.peak_bytes())
-        )
+        )?;
+        if self.soil_members > 1 {
+            write!(
+                f,
+                "; {} soil members, one such site each, computed one after another",
+                self.soil_members
+            )?;
+        }
+        Ok(())
     }
 }
 
@@ -688,6 +699,10 @@ pub fn estimate(site: &SiteScenario, params: &TransferGridParams, threads: usize
         kernel_evaluations: saturate(kernel_evaluations),
         kx_terms: saturate(kx_terms),
         memory,
+        soil_members: site
+            .soil_uncertainty
+            .as_ref()
+            .map_or(1, |u| u.members.len()),
     }
 }
 

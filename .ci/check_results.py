@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Compares the `receivers` of each example's summary.json with examples/reference_results.
+"""Compares the `receivers` of each example's summary.json (soil_ensemble_summary.json for a
+soil ensemble) with examples/reference_results.
 
 Usage: check_results.py RUN_DIR  (RUN_DIR/<example>/summary.json, as .ci/run writes them)
 
@@ -37,6 +38,8 @@ def main():
             continue
         name = file[:-5]
         summary = os.path.join(run_dir, name, "summary.json")
+        if not os.path.exists(summary):  # a soil ensemble's run
+            summary = os.path.join(run_dir, name, "soil_ensemble_summary.json")
         got = json.load(open(summary))["receivers"]
         ref_path = os.path.join(REFERENCE, file)
         if update:

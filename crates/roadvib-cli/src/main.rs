@@ -15,6 +15,7 @@ mod report;
 mod run_assessment;
 mod run_maps;
 mod run_plots;
+mod run_soil_ensemble;
 mod run_stochastic;
 mod run_summary;
 mod run_tables;

@@ -265,6 +265,15 @@ pub fn predict_arrays<'py>(
             scenario.file.display()
         )));
     }
+    if inner.site.soil_uncertainty.is_some() {
+        // The nominal soil alone would hide the spread the scenario asks for.
+        return Err(ScenarioError::new_err(format!(
+            "{}: [soil] ensemble or [soil.uncertainty]: the package predicts one soil; run \
+             this scenario with `roadvib run` for the 5/50/95 % levels over the soil's members, \
+             or remove the soil's uncertainty to predict the nominal soil",
+            scenario.file.display()
+        )));
+    }
     let started = Instant::now();
     let prediction = match site {
         Some(site) => {

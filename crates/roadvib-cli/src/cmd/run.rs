@@ -123,6 +123,12 @@ pub fn run(args: RunArgs) -> Result<()> {
     let (scenario, example) = scenario(&args)?;
     timings.scenario_s = t.elapsed().as_secs_f64();
     let (source, site) = (&scenario.source, &scenario.site);
+    if site.soil_uncertainty.is_some() && (args.report || args.ppv_limit_mm_s.is_some()) {
+        bail!(
+            "{}: --report and --ppv-limit-mm-s take one prediction; with a soil ensemble the run writes the 5/50/95 % levels of the PPV and of the [assessment] quantities (soil_ensemble_summary.json): run without them, or remove the soil's uncertainty",
+            scenario.file.display()
+        );
+    }
     let defaults = PlanOptions::default();
     let plan = plan(
         &scenario,
@@ -152,6 +158,18 @@ pub fn run(args: RunArgs) -> Result<()> {
             Ok(())
         })?;
         outputs.push(file.to_string());
+    }
+    if site.soil_uncertainty.is_some() {
+        crate::run_soil_ensemble::run(
+            &scenario,
+            &out,
+            &args.out,
+            args.plot,
+            store.as_ref(),
+            &progress,
+            args.quiet,
+        )?;
+        return staged.commit();
     }
     if source.method != roadvib::scenario::ComputationMethod::Deterministic {
         crate::run_stochastic::run(

@@ -22,10 +22,13 @@ EXAMPLE_FILES = sorted(
     for p in EXAMPLES.glob("*.toml")
     if p.name not in ("road_table_3_1.toml", "soil_homogeneous.toml", "soil_table_4_7.toml")
     and not p.name.startswith("random_road_")
+    and p.name != "plateau_soil_uncertainty.toml"
 )
 # The statistical examples ([computation] method = "stochastic" | "monte-carlo"): the package
 # runs the deterministic route only and refuses them (test_examples.py).
 STATISTICAL_EXAMPLE_FILES = sorted(p.name for p in EXAMPLES.glob("random_road_*.toml"))
+# The soil-ensemble example ([soil.uncertainty]): the package predicts one soil and refuses it.
+SOIL_ENSEMBLE_EXAMPLE_FILES = ["plateau_soil_uncertainty.toml"]
 
 #: A coarse grid for comparing the package with the command on every example: N = 64,
 #: dt = 0.04 s (32 frequencies to 12.5 Hz) keeps the chapter 4 sites (soil model 2) to a few

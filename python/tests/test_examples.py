@@ -14,6 +14,7 @@ from conftest import (
     EXAMPLE_FILES,
     EXAMPLES,
     SMALL_GRID,
+    SOIL_ENSEMBLE_EXAMPLE_FILES,
     STATISTICAL_EXAMPLE_FILES,
     as_printed,
     read_csv,
@@ -51,3 +52,12 @@ def test_statistical_examples_are_refused_with_the_way_out(name, cache_dir):
     with pytest.raises(roadvib.ScenarioError) as e:
         roadvib.predict(scenario, cache_dir=cache_dir, warn=False)
     assert "computation.method" in str(e.value) and "roadvib run" in str(e.value)
+
+
+@pytest.mark.parametrize("name", SOIL_ENSEMBLE_EXAMPLE_FILES)
+def test_soil_ensemble_examples_are_refused_with_the_way_out(name, cache_dir):
+    assert (EXAMPLES / name).is_file()
+    scenario = roadvib.Scenario.from_file(EXAMPLES / name)
+    with pytest.raises(roadvib.ScenarioError) as e:
+        roadvib.predict(scenario, cache_dir=cache_dir, warn=False)
+    assert "[soil.uncertainty]" in str(e.value) and "roadvib run" in str(e.value)

@@ -15,15 +15,18 @@
 //! - [`sasw`]: the experimental dispersion curve from impact records at receiver pairs.
 //! - [`scpt`]: interval velocities of a seismic cone penetration test, Poisson's ratio, a
 //!   layered model.
+//! - [`damping`]: the material damping ratio from the attenuation of an impact's waves along a
+//!   line of receivers, against the layered model's own Green's functions.
 //!
-//! `roadvib soil invert` is the command. Not yet here: damping from
-//! attenuation, and predictions over a soil ensemble.
+//! The commands are `roadvib soil sasw|invert|scpt|damping`; predictions over the ensemble a
+//! soil estimate gives are [`crate::prediction::predict_soil_ensemble`].
 //!
 //! Units are SI; velocities in m/s, depths positive down from the surface.
 
 pub mod bounds;
 mod config_files;
 pub mod curve;
+pub mod damping;
 pub mod effective;
 pub mod error;
 pub mod invert;

@@ -265,6 +265,13 @@ pub const SOIL_SASW_SUMMARY: OutputKind = OutputKind {
     units: &[("f_range_hz", "Hz")],
 };
 
+/// `summary.json` of `roadvib soil damping`.
+pub const SOIL_DAMPING_SUMMARY: OutputKind = OutputKind {
+    name: "roadvib-soil-damping-summary",
+    schema_version: 1,
+    units: &[("f_range_hz", "Hz")],
+};
+
 /// `soil_ensemble_summary.json` of `roadvib run` with `[soil] ensemble` or
 /// `[soil.uncertainty]` ([`crate::prediction::SoilReceiverSummary`]).
 pub const SOIL_ENSEMBLE_SUMMARY: OutputKind = OutputKind {
@@ -307,6 +314,7 @@ mod tests {
             SOIL_SCPT_SUMMARY,
             SOIL_SASW_SUMMARY,
             SOIL_ENSEMBLE_SUMMARY,
+            SOIL_DAMPING_SUMMARY,
         ];
         for (i, a) in all.iter().enumerate() {
             assert!(all[i + 1..].iter().all(|b| b.name != a.name));

@@ -9,6 +9,7 @@ pub mod road;
 pub mod run;
 pub mod site;
 pub mod soil;
+pub mod soil_damping;
 pub mod soil_invert;
 pub mod soil_sasw;
 pub mod soil_scpt;

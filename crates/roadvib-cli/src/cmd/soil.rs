@@ -1,6 +1,7 @@
 //! `roadvib soil dispersion`, `roadvib soil green` (report §2.3, §4.4.3, §4.6.1), `roadvib
 //! soil invert` ([`crate::cmd::soil_invert`]) `roadvib soil scpt` ([`crate::cmd::soil_scpt`]) and
-//! `roadvib soil sasw` ([`crate::cmd::soil_sasw`]).
+//! `roadvib soil sasw` ([`crate::cmd::soil_sasw`]) and `roadvib soil damping`
+//! ([`crate::cmd::soil_damping`]).
 
 use crate::output::write_csv;
 use crate::values::{parse_values, Values};
@@ -58,6 +59,15 @@ pub enum SoilCommand {
     /// Writes dispersion.csv (f_hz, c_phase_m_s, sigma_m_s, mode: the input of soil invert),
     /// points.csv and summary.json.
     Sasw(crate::cmd::soil_sasw::SaswArgs),
+    /// The material damping ratio from the attenuation of an impact's waves along a line of
+    /// receivers (report §4.4.3): per frequency, the β (β_s = β_p in every material of the
+    /// given elastic model) whose Green's functions decay over the receivers as the records'
+    /// amplitudes do, the source spectrum eliminated; the mean over the frequencies with its
+    /// standard error.
+    ///
+    /// Writes damping.csv (f_hz, beta, misfit, at_bound), damped_soil.toml (the model with
+    /// that β) and summary.json (beta, beta_std_error, beta_scatter, …).
+    Damping(crate::cmd::soil_damping::DampingArgs),
 }
 
 /// Arguments of `soil green`.
@@ -109,6 +119,7 @@ pub fn run(command: SoilCommand) -> Result<()> {
         SoilCommand::Invert(args) => crate::cmd::soil_invert::invert_command(args),
         SoilCommand::Scpt(args) => crate::cmd::soil_scpt::scpt_command(args),
         SoilCommand::Sasw(args) => crate::cmd::soil_sasw::sasw_command(args),
+        SoilCommand::Damping(args) => crate::cmd::soil_damping::damping_command(args),
     }
 }
 

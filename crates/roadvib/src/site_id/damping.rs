@@ -40,6 +40,8 @@ use crate::fourier::{forward_real, Signal};
 use crate::soil::{axisymmetric_green, Base, LayeredKernel, SoilProfile, WavenumberGridParams};
 use rayon::prelude::*;
 
+pub mod config;
+
 /// Values of `β` scanned (evenly in `ln β`) before the golden-section search.
 pub const SCAN_POINTS: usize = 16;
 
@@ -309,7 +311,10 @@ fn fit_one(
     let scan: Vec<f64> = (0..SCAN_POINTS)
         .map(|j| (l0 + (l1 - l0) * j as f64 / (SCAN_POINTS - 1) as f64).exp())
         .collect();
-    let values = scan.iter().map(|&b| m(b)).collect::<Result<Vec<f64>, _>>()?;
+    let values = scan
+        .iter()
+        .map(|&b| m(b))
+        .collect::<Result<Vec<f64>, _>>()?;
     let best = (0..SCAN_POINTS)
         .min_by(|&a, &b| values[a].total_cmp(&values[b]))
         .unwrap_or(0);

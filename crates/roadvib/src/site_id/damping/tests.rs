@@ -140,8 +140,8 @@ fn recovers_beta_of_the_closed_form_rayleigh_wave() {
     let amps: Vec<Vec<f64>> = freqs
         .iter()
         .map(|&f| {
-            let k = Complex64::new(2.0 * PI * f, 0.0)
-                / (c_r * Complex64::new(1.0, 2.0 * truth).sqrt());
+            let k =
+                Complex64::new(2.0 * PI * f, 0.0) / (c_r * Complex64::new(1.0, 2.0 * truth).sqrt());
             let alpha = -k.im;
             r_m.iter()
                 .map(|&r| source(f) * r.powf(-0.5) * (-alpha * r).exp())
@@ -173,9 +173,15 @@ fn recovers_beta_of_the_closed_form_rayleigh_wave() {
 #[test]
 fn bad_requests_are_named() {
     let soil = layered(0.0);
-    let e = estimate_damping(&soil, &[2.0, 4.0], &[10.0], &[vec![1.0, 0.5]], &DampingParams::default())
-        .unwrap_err()
-        .to_string();
+    let e = estimate_damping(
+        &soil,
+        &[2.0, 4.0],
+        &[10.0],
+        &[vec![1.0, 0.5]],
+        &DampingParams::default(),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("receivers: 2 given, at least 3"), "{e}");
     let bad = DampingParams {
         beta_max: 0.6,
@@ -185,8 +191,14 @@ fn bad_requests_are_named() {
         .unwrap_err()
         .to_string();
     assert!(e.starts_with("beta_max = 0.6"), "{e}");
-    let e = estimate_damping(&soil, &DISTANCES_M, &[10.0], &[vec![0.0; 10]], &DampingParams::default())
-        .unwrap_err()
-        .to_string();
+    let e = estimate_damping(
+        &soil,
+        &DISTANCES_M,
+        &[10.0],
+        &[vec![0.0; 10]],
+        &DampingParams::default(),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("positive amplitude"), "{e}");
 }

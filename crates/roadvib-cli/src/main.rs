@@ -19,6 +19,7 @@ mod run_soil_ensemble;
 mod run_stochastic;
 mod run_summary;
 mod run_tables;
+mod soil_plots;
 mod sweep_plots;
 mod sweep_tables;
 mod values;

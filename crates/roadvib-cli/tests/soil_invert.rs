@@ -58,10 +58,18 @@ fn a_disba_curve_gives_its_profile_back_with_every_output() {
         "1",
         "--seed",
         "3",
+        "--plot",
         "--out",
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
+    for png in ["fit.png", "vs_profile.png"] {
+        let bytes = std::fs::read(out.join(png)).unwrap();
+        assert!(
+            bytes.starts_with(b"\x89PNG") && bytes.len() > 10_000,
+            "{png}"
+        );
+    }
     let summary = json(&out.join("summary.json"));
     assert_eq!(summary["kind"], "roadvib-soil-inversion-summary");
     let vs30 = summary["vs30_m_s"].as_f64().unwrap();
@@ -152,6 +160,46 @@ fn bad_inversion_inputs_are_named() {
         "{}",
         stderr(&o)
     );
+    // The effective curve needs its set-ups, and they must be near:far with near < far.
+    let with = |extra: &[&str]| {
+        let mut args = vec![
+            "soil",
+            "invert",
+            "--dispersion",
+            curve.to_str().unwrap(),
+            "--layers",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        roadvib(&args)
+    };
+    for (extra, message) in [
+        (
+            &["--forward", "effective"][..],
+            "--forward effective needs --setups",
+        ),
+        (
+            &["--setups", "1:2"][..],
+            "--setups is for --forward effective only",
+        ),
+        (
+            &["--forward", "effective", "--setups", "2:1"][..],
+            "r2_m = 1: must be finite and > r1_m",
+        ),
+        (
+            &["--forward", "effective", "--setups", "2-4"][..],
+            "\"2-4\" is not near:far",
+        ),
+    ] {
+        let o = with(extra);
+        assert!(
+            !o.status.success() && stderr(&o).contains(message),
+            "{extra:?}: {}",
+            stderr(&o)
+        );
+    }
     assert!(!out.exists(), "nothing written");
     std::fs::remove_dir_all(&dir).unwrap();
 }

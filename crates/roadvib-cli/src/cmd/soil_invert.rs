@@ -3,14 +3,15 @@
 //! ([`roadvib::site_id`]).
 
 use crate::output::{json_document, write_atomic, write_csv, write_json};
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use clap::Args;
 use roadvib::site_id::bounds::{ParameterSpace, RawBounds};
+use roadvib::site_id::effective::TwoReceiverSetup;
 use roadvib::site_id::outputs::{
     ensemble_columns, ensemble_envelope, ensemble_row, fit_rows, InversionSummary, FIT_COLUMNS,
 };
 use roadvib::site_id::profile::soil_toml;
-use roadvib::site_id::{invert, DispersionCurve, InversionOptions};
+use roadvib::site_id::{invert, DispersionCurve, Forward, InversionOptions};
 use std::path::PathBuf;
 
 /// Accepted models written as `[soil]` files under `models/` (the best first); all of them
@@ -49,6 +50,21 @@ pub struct InvertArgs {
     /// Members per population (default max(30, 10 × free parameters)).
     #[arg(long)]
     population: Option<usize>,
+    /// The theoretical curve: "modal" (each point's mode from the counted root search, the
+    /// report's choice) or "effective" (the apparent phase velocity a two-receiver test
+    /// measures, all modes summed between the receivers of --setups; every point is taken as
+    /// that one curve).
+    #[arg(long, default_value = "modal", value_parser = ["modal", "effective"])]
+    forward: String,
+    /// With --forward effective: the receiver pairs of the test as near:far distances from
+    /// the source in m, comma-separated (e.g. 1:2,2:4,4:8), each with the wavelength filter
+    /// λ/3 < d < 2λ of its spacing d.
+    #[arg(long)]
+    setups: Option<String>,
+    /// Also draw fit.png (observed ± σ and fitted curve) and vs_profile.png (the best model's
+    /// V_s against depth with the accepted models' envelope).
+    #[arg(long)]
+    plot: bool,
     /// Output folder: best_soil.toml, fit.csv, ensemble.csv, vs_envelope.csv, summary.json
     /// and models/model_NN.toml (the best accepted models).
     #[arg(long)]
@@ -76,12 +92,20 @@ pub fn invert_command(args: InvertArgs) -> Result<()> {
     };
     let space = ParameterSpace::from_bounds(&raw, &curve, args.layers)
         .with_context(|| format!("--layers {}", args.layers))?;
+    let forward = match (args.forward.as_str(), &args.setups) {
+        ("effective", Some(text)) => Forward::Effective(parse_setups(text)?),
+        ("effective", None) => bail!(
+            "--forward effective needs --setups near:far,… (the receiver distances of the test, e.g. 1:2,2:4,4:8)"
+        ),
+        (_, Some(_)) => bail!("--setups is for --forward effective only"),
+        _ => Forward::Modal,
+    };
     let options = InversionOptions {
         seed: args.seed,
         population: args.population,
         generations: args.generations,
         runs: args.runs,
-        ..InversionOptions::default()
+        forward,
     };
     let inversion = invert(&curve, &space, &options).context("inversion")?;
     if inversion.converged.iter().any(|c| !c) {
@@ -183,6 +207,9 @@ pub fn invert_command(args: InvertArgs) -> Result<()> {
             &soil_toml(&member.profile, &comments),
         )?;
     }
+    if args.plot {
+        crate::soil_plots::write_inversion_plots(&out, &inversion, &envelope)?;
+    }
     let summary = InversionSummary::of(&inversion);
     let body = serde_json::to_value(&summary).context("the summary")?;
     write_json(
@@ -201,6 +228,24 @@ pub fn invert_command(args: InvertArgs) -> Result<()> {
         summary.models_accepted
     );
     Ok(())
+}
+
+/// `near:far,…` receiver distances \[m\] as two-receiver set-ups.
+fn parse_setups(text: &str) -> Result<Vec<TwoReceiverSetup>> {
+    text.split(',')
+        .map(|pair| {
+            let (a, b) = pair
+                .split_once(':')
+                .with_context(|| format!("--setups {text}: {pair:?} is not near:far (e.g. 2:4)"))?;
+            let parse = |v: &str| {
+                v.trim()
+                    .parse::<f64>()
+                    .with_context(|| format!("--setups {text}: {v:?} is not a distance in m"))
+            };
+            TwoReceiverSetup::new(parse(a)?, parse(b)?)
+                .with_context(|| format!("--setups {text}: {pair}"))
+        })
+        .collect()
 }
 
 fn write_text(path: &std::path::Path, text: &str) -> Result<()> {

@@ -188,3 +188,85 @@ fn bad_sasw_configurations_are_named() {
     assert!(!out.exists(), "nothing written");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A line of ten receivers (§4.4.3: 2 … 48 m) in one file per impact: its 45 pairs give
+/// disba's curve to 1 % per bin, and `polynomial_degree = 5` adds the smoothed curve (RMS
+/// within 3 % and every point within 5 % of disba's; measured 2.2 % and 4.3 %: a fifth-order
+/// polynomial in ln f does not follow this curve's knee and low-frequency plateau — on
+/// disba's own 25 points it leaves 1.4 % RMS, 3.0 % worst, as NumPy's polyfit does too).
+#[test]
+fn a_line_of_receivers_and_its_polynomial_curve() {
+    let dir = scratch("sasw-line");
+    let table = disba_two_layers();
+    let x = [2.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0, 32.0, 40.0, 48.0];
+    let records: Vec<Vec<f64>> = x.iter().map(|&xi| record(&table, xi, 1.0)).collect();
+    let mut text = String::from("t_s");
+    for xi in x {
+        write!(text, ",r{xi}").unwrap();
+    }
+    text.push('\n');
+    for i in 0..N {
+        write!(text, "{:.6}", i as f64 / RATE_HZ).unwrap();
+        for r in &records {
+            write!(text, ",{:.12e}", r[i]).unwrap();
+        }
+        text.push('\n');
+    }
+    std::fs::write(dir.join("line.csv"), text).unwrap();
+    let channels: Vec<String> = x.iter().map(|xi| format!("\"r{xi}\"")).collect();
+    let distances: Vec<String> = x.iter().map(|xi| format!("{xi:.1}")).collect();
+    let config = format!(
+        "f_max_hz = 80.0\npolynomial_degree = 5\n[[lines]]\nchannels = [{}]\ndistances_m = [{}]\nfiles = [\"line.csv\"]\n",
+        channels.join(", "),
+        distances.join(", ")
+    );
+    let path = dir.join("line.toml");
+    std::fs::write(&path, config).unwrap();
+    let out = dir.join("out");
+    let o = roadvib(&[
+        "soil",
+        "sasw",
+        path.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(json(&out.join("summary.json"))["setups"], 45);
+    for (file, max, rms) in [
+        ("dispersion.csv", 0.01, 0.01),
+        ("dispersion_polynomial.csv", 0.05, 0.03),
+    ] {
+        let curve = rows(&out.join(file));
+        assert!(curve.len() > 20, "{file}: {} points", curve.len());
+        let errors: Vec<f64> = curve
+            .iter()
+            .map(|p| p[1] / phase_velocity(&table, p[0]) - 1.0)
+            .collect();
+        let worst = errors.iter().fold(0.0_f64, |a, e| a.max(e.abs()));
+        let root_mean_square =
+            (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
+        assert!(
+            worst < max && root_mean_square < rms,
+            "{file}: worst {worst}, RMS {root_mean_square}"
+        );
+    }
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "[[lines]]\nchannels = [\"r2\", \"r4\"]\ndistances_m = [2.0]\nfiles = [\"line.csv\"]\n",
+    )
+    .unwrap();
+    let o = roadvib(&[
+        "soil",
+        "sasw",
+        bad.to_str().unwrap(),
+        "--out",
+        dir.join("o2").to_str().unwrap(),
+    ]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("2 channels but 1 distances_m"),
+        "{}",
+        stderr(&o)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -5,7 +5,7 @@ use crate::output::{json_document, write_atomic, write_csv, write_json};
 use anyhow::{Context, Result};
 use clap::Args;
 use roadvib::site_id::sasw::config::SaswConfig;
-use roadvib::site_id::sasw::{combined_curve, setup_points};
+use roadvib::site_id::sasw::{combined_curve, polynomial_curve, setup_points};
 use std::path::PathBuf;
 
 /// Arguments of `soil sasw`.
@@ -13,11 +13,14 @@ use std::path::PathBuf;
 pub struct SaswArgs {
     /// TOML configuration: near_channel/far_channel ("near", "far"), the filters
     /// (min_coherence 0.9, min_relative_power 1e-6, λ/3 < d < 2λ, f_min_hz 1, f_max_hz 200,
-    /// bins_per_octave 12) and [[setups]] with spacing_m and files (one per impact; CSV,
-    /// MiniSEED or SAC, relative to the configuration).
+    /// bins_per_octave 12), [[setups]] with spacing_m and files (one per impact; CSV,
+    /// MiniSEED or SAC, relative to the configuration) and/or [[lines]] of receivers with
+    /// channels, distances_m, files and pairs ("all" or "adjacent"), and polynomial_degree
+    /// for a smoothed curve (the report's is 5).
     config: PathBuf,
     /// Output folder: dispersion.csv (f_hz, c_phase_m_s, sigma_m_s, mode: the input of soil
-    /// invert), points.csv (every kept point of every set-up) and summary.json.
+    /// invert), dispersion_polynomial.csv (with polynomial_degree), points.csv (every kept
+    /// point of every set-up) and summary.json.
     #[arg(long)]
     out: PathBuf,
     /// Replace an output folder that holds files roadvib did not write.
@@ -31,19 +34,30 @@ pub fn sasw_command(args: SaswArgs) -> Result<()> {
     crate::outdir::check_inputs_outside(&args.out, &[args.config.as_path()])?;
     let config = SaswConfig::from_path(&args.config)?;
     let mut points = Vec::new();
+    let mut empty = Vec::new();
     for (i, setup) in config.setups.iter().enumerate() {
         let kept = setup_points(setup, i, &config.params)
             .with_context(|| args.config.display().to_string())?;
         if kept.is_empty() {
-            eprintln!(
-                "warning: set-up {i} (d = {} m) keeps no point. Effect: it adds nothing to the curve. To change: check its records, or widen the filters (min_coherence, the wavelength limits, f_min_hz/f_max_hz)",
-                setup.spacing_m
-            );
+            empty.push(format!("{i} (d = {} m)", setup.spacing_m));
         }
         points.extend(kept);
     }
+    if !empty.is_empty() {
+        eprintln!(
+            "warning: {} of {} set-ups keep no point: {}. Effect: they add nothing to the curve. To change: check their records, or widen the filters (min_coherence, the wavelength limits, f_min_hz/f_max_hz)",
+            empty.len(),
+            config.setups.len(),
+            empty.join(", ")
+        );
+    }
     let curve = combined_curve(&points, &config.params)
         .with_context(|| format!("the dispersion curve of {}", args.config.display()))?;
+    let smooth = config
+        .polynomial_degree
+        .map(|degree| polynomial_curve(&curve, degree))
+        .transpose()
+        .with_context(|| format!("the polynomial curve of {}", args.config.display()))?;
     let staged = crate::outdir::Staged::new(&args.out, args.force)?;
     let out = staged.path().to_path_buf();
     let origin = format!(
@@ -62,6 +76,17 @@ pub fn sasw_command(args: SaswArgs) -> Result<()> {
     write_atomic(&out.join("dispersion.csv"), |w| {
         Ok(w.write_all(text.as_bytes())?)
     })?;
+    if let (Some(smooth), Some(degree)) = (&smooth, config.polynomial_degree) {
+        let text = smooth.to_csv(&[
+            origin.clone(),
+            format!(
+                "dispersion.csv smoothed by a polynomial of degree {degree} in ln f (ordinary least squares; the points' sigma kept)"
+            ),
+        ]);
+        write_atomic(&out.join("dispersion_polynomial.csv"), |w| {
+            Ok(w.write_all(text.as_bytes())?)
+        })?;
+    }
     write_csv(
         &out.join("points.csv"),
         &[

@@ -35,6 +35,22 @@
 //! otherwise weigh infinitely in the misfit). That curve is the input of
 //! [`mod@crate::site_id::invert`].
 //!
+//! # A line of receivers
+//!
+//! Receivers at distances `x_1 < … < x_n` from the source on one line, every impact recorded at
+//! all of them (report §4.4.3: a falling weight, 10 receivers from 2 to 48 m): each pair
+//! `(x_i, x_j)`, `i < j`, is a set-up of spacing `x_j − x_i` ([`line_setups`]; every pair, or
+//! only neighbours), and the wavelength filter picks for each frequency the pairs that resolve
+//! it.
+//!
+//! # A smooth curve
+//!
+//! The report draws a fifth-order polynomial through the dispersion points (fig. 4.14):
+//! [`polynomial_curve`] fits `c` as a polynomial in `ln f` by ordinary least squares (every
+//! point alike: the bins' σ of a few set-ups are too uneven to weigh a smoother with — a bin
+//! where many exact pairs agree would pin the curve), the points' own σ kept, a smooth
+//! input for the inversion.
+//!
 //! # References
 //!
 //! - [Heisey et al. 1982] J. S. Heisey, K. H. Stokoe, A. H. Meyer, "Moduli of pavement
@@ -262,6 +278,113 @@ pub fn setup_points(
         }
     }
     Ok(points)
+}
+
+/// Which receiver pairs of a line are set-ups.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LinePairs {
+    /// Every pair `i < j`.
+    All,
+    /// Neighbours `(i, i + 1)` only.
+    Adjacent,
+}
+
+/// The set-ups of a line of receivers (module doc): `records[impact][receiver]` at
+/// `distances_m` (increasing, > 0), one sample rate.
+pub fn line_setups(
+    distances_m: &[f64],
+    records: &[Vec<Vec<f64>>],
+    sample_rate_hz: f64,
+    pairs: LinePairs,
+) -> Result<Vec<Setup>, SiteIdError> {
+    if distances_m.len() < 2 {
+        return Err(SiteIdError::TooFew {
+            what: "receivers of the line".into(),
+            count: distances_m.len(),
+            min: 2,
+        });
+    }
+    for (i, x) in distances_m.iter().enumerate() {
+        let previous = if i == 0 { 0.0 } else { distances_m[i - 1] };
+        check(
+            &format!("receivers[{i}].distance_m"),
+            *x,
+            *x > previous,
+            "> 0 and greater than the previous receiver's",
+        )?;
+    }
+    if records.is_empty() || records.iter().any(|r| r.len() != distances_m.len()) {
+        return Err(SiteIdError::Records {
+            context: "line".into(),
+            message: format!(
+                "every impact needs a record at each of the {} receivers",
+                distances_m.len()
+            ),
+        });
+    }
+    let n = distances_m.len();
+    let mut out = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            if pairs == LinePairs::Adjacent && j != i + 1 {
+                continue;
+            }
+            out.push(Setup {
+                spacing_m: distances_m[j] - distances_m[i],
+                impacts: records
+                    .iter()
+                    .map(|r| (r[i].clone(), r[j].clone()))
+                    .collect(),
+                sample_rate_hz,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// `curve` smoothed by a polynomial of `degree` in `ln f` (module doc), at the curve's own
+/// frequencies; errors when the curve has no more points than coefficients.
+pub fn polynomial_curve(
+    curve: &DispersionCurve,
+    degree: usize,
+) -> Result<DispersionCurve, SiteIdError> {
+    let points = curve.points();
+    if points.len() <= degree + 1 {
+        return Err(SiteIdError::TooFew {
+            what: format!("dispersion points for a polynomial of degree {degree}"),
+            count: points.len(),
+            min: degree + 2,
+        });
+    }
+    // ln f centred and scaled to [−1, 1] keeps the normal equations' columns comparable.
+    let ln_f: Vec<f64> = points.iter().map(|p| p.frequency_hz.ln()).collect();
+    let (lo, hi) = ln_f
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let (mid, half) = (0.5 * (lo + hi), (0.5 * (hi - lo)).max(f64::MIN_POSITIVE));
+    let t: Vec<f64> = ln_f.iter().map(|v| (v - mid) / half).collect();
+    let a = nalgebra::DMatrix::from_fn(points.len(), degree + 1, |i, k| t[i].powi(k as i32));
+    let b = nalgebra::DVector::from_fn(points.len(), |i, _| points[i].c_phase_m_s);
+    let coefficients = a
+        .svd(true, true)
+        .solve(&b, 1e-12)
+        .map_err(|e| SiteIdError::Records {
+            context: "polynomial curve".into(),
+            message: e.to_string(),
+        })?;
+    let smooth = points
+        .iter()
+        .zip(&t)
+        .map(|(p, &ti)| DispersionPoint {
+            c_phase_m_s: (0..=degree)
+                .map(|k| coefficients[k] * ti.powi(k as i32))
+                .sum(),
+            ..*p
+        })
+        .collect();
+    DispersionCurve::new(smooth)
 }
 
 /// The experimental curve of `points` (module doc: bins, mean, scatter); errors when no point

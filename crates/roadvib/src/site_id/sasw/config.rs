@@ -13,9 +13,17 @@
 //! f_max_hz = 200.0
 //! bins_per_octave = 12
 //!
+//! polynomial_degree = 5       # optional: also the curve smoothed by this polynomial in ln f
+//!
 //! [[setups]]
 //! spacing_m = 2.0             # d, the far receiver's distance minus the near one's
 //! files = ["d2_hit1.csv", "d2_hit2.csv"]   # CSV, MiniSEED or SAC, relative to this file
+//!
+//! [[lines]]                   # and/or a line of receivers (§4.4.3), every impact at all
+//! channels = ["r02", "r04", "r06"]
+//! distances_m = [2.0, 4.0, 6.0]            # from the source, increasing
+//! files = ["line_hit1.csv"]
+//! pairs = "all"               # every pair (default) or "adjacent"
 //! ```
 //!
 //! CSV channels without a unit are read as velocities; the unit does not enter the phase.
@@ -36,6 +44,30 @@ pub struct RawSetup {
     pub spacing_m: f64,
     /// One file per impact.
     pub files: Vec<PathBuf>,
+}
+
+/// A line of receivers as written.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawLine {
+    /// Channel names, nearest the source first.
+    pub channels: Vec<String>,
+    /// Their distances from the source \[m\].
+    pub distances_m: Vec<f64>,
+    /// One file per impact.
+    pub files: Vec<PathBuf>,
+    /// `"all"` (default) or `"adjacent"`.
+    pub pairs: Option<RawPairs>,
+}
+
+/// `pairs` of a line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RawPairs {
+    /// Every pair.
+    All,
+    /// Neighbours only.
+    Adjacent,
 }
 
 /// The configuration as written (module doc).
@@ -62,8 +94,14 @@ pub struct RawSaswConfig {
     pub f_max_hz: Option<f64>,
     /// [`SaswParams::bins_per_octave`].
     pub bins_per_octave: Option<f64>,
+    /// Degree of the smoothing polynomial, if one is wanted.
+    pub polynomial_degree: Option<usize>,
     /// The receiver pairs.
+    #[serde(default)]
     pub setups: Vec<RawSetup>,
+    /// Lines of receivers.
+    #[serde(default)]
+    pub lines: Vec<RawLine>,
 }
 
 /// The validated configuration, its records read.
@@ -71,8 +109,10 @@ pub struct RawSaswConfig {
 pub struct SaswConfig {
     /// The processing parameters.
     pub params: SaswParams,
-    /// The set-ups with their impacts.
+    /// The set-ups with their impacts (the pairs, then each line's pairs).
     pub setups: Vec<Setup>,
+    /// Degree of the smoothing polynomial, if one is wanted.
+    pub polynomial_degree: Option<usize>,
 }
 
 impl SaswConfig {
@@ -94,9 +134,9 @@ impl SaswConfig {
             bins_per_octave: raw.bins_per_octave.unwrap_or(d.bins_per_octave),
         };
         params.validate().map_err(|e| in_file(&file, e))?;
-        if raw.setups.is_empty() {
+        if raw.setups.is_empty() && raw.lines.is_empty() {
             return Err(SiteIdError::TooFew {
-                what: format!("{file}: [[setups]]"),
+                what: format!("{file}: [[setups]] and [[lines]]"),
                 count: 0,
                 min: 1,
             });
@@ -149,6 +189,68 @@ impl SaswConfig {
                 sample_rate_hz,
             });
         }
-        Ok(Self { params, setups })
+        for (i, line) in raw.lines.iter().enumerate() {
+            let at = format!("{file}: lines[{i}]");
+            if line.channels.len() != line.distances_m.len() {
+                return Err(SiteIdError::Config {
+                    file: file.clone(),
+                    message: format!(
+                        "lines[{i}]: {} channels but {} distances_m: give one distance per channel",
+                        line.channels.len(),
+                        line.distances_m.len()
+                    ),
+                });
+            }
+            if line.files.is_empty() {
+                return Err(SiteIdError::TooFew {
+                    what: format!("{at}.files"),
+                    count: 0,
+                    min: 1,
+                });
+            }
+            let mut impacts = Vec::with_capacity(line.files.len());
+            let mut sample_rate_hz = f64::NAN;
+            for (j, f) in line.files.iter().enumerate() {
+                let records = read_records(&base.join(f), &csv)?;
+                let context = format!("{at} ({})", f.display());
+                let mut impact = Vec::with_capacity(line.channels.len());
+                for name in &line.channels {
+                    let r = find_channel(&records, name, &context)?;
+                    let rate = r.channel.sample_rate_hz;
+                    if j == 0 && impact.is_empty() {
+                        sample_rate_hz = rate;
+                    }
+                    if rate != sample_rate_hz {
+                        return Err(SiteIdError::Records {
+                            context,
+                            message: "the records of a line must share one sample rate".into(),
+                        });
+                    }
+                    impact.push(scaled_samples(r));
+                }
+                impacts.push(impact);
+            }
+            let pairs = match line.pairs.unwrap_or(RawPairs::All) {
+                RawPairs::All => super::LinePairs::All,
+                RawPairs::Adjacent => super::LinePairs::Adjacent,
+            };
+            setups.extend(
+                super::line_setups(&line.distances_m, &impacts, sample_rate_hz, pairs)
+                    .map_err(|e| in_file(&format!("{file}: lines[{i}]"), e))?,
+            );
+        }
+        if let Some(degree) = raw.polynomial_degree {
+            check(
+                &format!("{file}: polynomial_degree"),
+                degree as f64,
+                (1..=10).contains(&degree),
+                "1 … 10",
+            )?;
+        }
+        Ok(Self {
+            params,
+            setups,
+            polynomial_degree: raw.polynomial_degree,
+        })
     }
 }

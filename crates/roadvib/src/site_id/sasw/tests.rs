@@ -176,3 +176,117 @@ fn bad_setups_are_named() {
         .to_string()
         .contains("filters"));
 }
+
+/// The report's line (§4.4.3: 10 receivers from 2 to 48 m, one impact recorded at all): its
+/// 45 pairs give every combined point within 0.5 % of the curve the records were made with
+/// (binning averages f and c over 1/12 octave), from 45 points per pair at most; only
+/// neighbours give 9 set-ups and fewer points.
+#[test]
+fn a_line_of_receivers_gives_the_curve_back() {
+    let table = disba_two_layers();
+    let x = [2.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0, 32.0, 40.0, 48.0];
+    let impact: Vec<Vec<f64>> = x
+        .iter()
+        .map(|&xi| record(&table, xi, |_| Complex64::new(0.0, 0.0)))
+        .collect();
+    let params = SaswParams {
+        f_max_hz: 80.0,
+        ..SaswParams::default()
+    };
+    let setups = line_setups(&x, &[impact.clone()], RATE_HZ, LinePairs::All).unwrap();
+    assert_eq!(setups.len(), 45);
+    assert_eq!(setups[44].spacing_m, 8.0);
+    let mut points = Vec::new();
+    for (i, s) in setups.iter().enumerate() {
+        points.extend(setup_points(s, i, &params).unwrap());
+    }
+    let curve = combined_curve(&points, &params).unwrap();
+    for p in curve.points() {
+        let want = phase_velocity(&table, p.frequency_hz);
+        assert!(
+            (p.c_phase_m_s / want - 1.0).abs() < 5e-3,
+            "{} Hz: {} vs {want}",
+            p.frequency_hz,
+            p.c_phase_m_s
+        );
+    }
+    let adjacent = line_setups(&x, &[impact], RATE_HZ, LinePairs::Adjacent).unwrap();
+    assert_eq!(adjacent.len(), 9);
+    assert!(line_setups(
+        &[4.0, 2.0],
+        &[vec![vec![0.0; 8]; 2]],
+        RATE_HZ,
+        LinePairs::All
+    )
+    .unwrap_err()
+    .to_string()
+    .starts_with("receivers[1].distance_m = 2"));
+}
+
+/// A degree-5 polynomial in ln f is reproduced to 1e-9; on the disba curve with 3 % noise
+/// (seeded) the smoothed curve is nearer the truth than the noisy points (RMS error 1.8 %
+/// against 3.4 %), the polynomial's bias on the clean curve is 1.4 % RMS (a fifth-order
+/// polynomial in ln f does not follow this curve's knee closely: the report's smoother is a
+/// crude one; asserted below 2 %), and the points' frequencies and σ are kept.
+#[test]
+fn the_polynomial_curve_smooths_and_reproduces_polynomials() {
+    use rand::{Rng, SeedableRng};
+    let poly = |f: f64| {
+        let t = f.ln();
+        300.0 - 40.0 * t + 3.0 * t * t - 0.2 * t.powi(3) + 0.01 * t.powi(4) - 0.001 * t.powi(5)
+    };
+    let exact: Vec<DispersionPoint> = (0..30)
+        .map(|i| {
+            let f = 4.0 * 1.1_f64.powi(i);
+            DispersionPoint {
+                frequency_hz: f,
+                c_phase_m_s: poly(f),
+                sigma_m_s: Some(5.0),
+                mode: 0,
+            }
+        })
+        .collect();
+    let smooth = polynomial_curve(&DispersionCurve::new(exact.clone()).unwrap(), 5).unwrap();
+    for (s, e) in smooth.points().iter().zip(&exact) {
+        assert!((s.c_phase_m_s - e.c_phase_m_s).abs() < 1e-9 * e.c_phase_m_s);
+        assert_eq!((s.frequency_hz, s.sigma_m_s), (e.frequency_hz, e.sigma_m_s));
+    }
+    let table = disba_two_layers();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+    let noisy: Vec<DispersionPoint> = table
+        .iter()
+        .map(|&(f, c)| DispersionPoint {
+            frequency_hz: f,
+            c_phase_m_s: c * (1.0 + 0.03 * (rng.random::<f64>() * 2.0 - 1.0) * 3f64.sqrt()),
+            sigma_m_s: Some(0.03 * c),
+            mode: 0,
+        })
+        .collect();
+    let smooth = polynomial_curve(&DispersionCurve::new(noisy.clone()).unwrap(), 5).unwrap();
+    let rms = |pts: &[DispersionPoint]| {
+        (pts.iter()
+            .zip(&table)
+            .map(|(p, (_, c))| (p.c_phase_m_s / c - 1.0).powi(2))
+            .sum::<f64>()
+            / pts.len() as f64)
+            .sqrt()
+    };
+    let (before, after) = (rms(&noisy), rms(smooth.points()));
+    // Least squares with p = 6 coefficients through n = 25 points keeps about sqrt(p/n) = 0.49
+    // of the noise; the rest is the polynomial's own bias on this curve (measured below).
+    let clean: Vec<DispersionPoint> = table
+        .iter()
+        .map(|&(f, c)| DispersionPoint {
+            frequency_hz: f,
+            c_phase_m_s: c,
+            sigma_m_s: Some(0.03 * c),
+            mode: 0,
+        })
+        .collect();
+    let bias = rms(polynomial_curve(&DispersionCurve::new(clean).unwrap(), 5)
+        .unwrap()
+        .points());
+    assert!(bias < 0.02, "{bias}");
+    assert!(after < 0.6 * before, "{after} vs {before} (bias {bias})");
+    assert!(polynomial_curve(&DispersionCurve::new(exact[..6].to_vec()).unwrap(), 5).is_err());
+}

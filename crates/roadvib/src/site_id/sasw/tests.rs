@@ -193,7 +193,7 @@ fn a_line_of_receivers_gives_the_curve_back() {
         f_max_hz: 80.0,
         ..SaswParams::default()
     };
-    let setups = line_setups(&x, &[impact.clone()], RATE_HZ, LinePairs::All).unwrap();
+    let setups = line_setups(&x, std::slice::from_ref(&impact), RATE_HZ, LinePairs::All).unwrap();
     assert_eq!(setups.len(), 45);
     assert_eq!(setups[44].spacing_m, 8.0);
     let mut points = Vec::new();

@@ -114,6 +114,46 @@ fn homogeneous_records_give_their_velocities_and_a_model() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// With the surface waves' model (here the §3.5.1 half-space, 150 m/s): the comparison per
+/// depth over the cone's range (0 … 5 m, the deepest interval's bottom) and the combined
+/// model, SCPT's 180 m/s above 5 m and the SASW model below.
+#[test]
+fn scpt_and_sasw_models_are_compared_and_combined() {
+    let dir = scratch("scpt-sasw");
+    let config = homogeneous_test(&dir);
+    let sasw = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/soil_homogeneous.toml");
+    let out = dir.join("out");
+    let o = roadvib(&[
+        "soil",
+        "scpt",
+        config.to_str().unwrap(),
+        "--sasw-soil",
+        sasw.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, table) = rows(&out.join("scpt_vs_sasw.csv"));
+    assert_eq!(header, "depth_m,vs_scpt_m_s,vs_sasw_m_s");
+    assert_eq!(table.len(), 50);
+    for r in &table {
+        assert!((r[1] / 180.0 - 1.0).abs() < 1e-4 && r[2] == 150.0, "{r:?}");
+    }
+    let summary = json(&out.join("summary.json"));
+    let difference = summary["vs_difference_rms_relative"].as_f64().unwrap();
+    assert!(
+        (difference - (1.0 - 150.0 / 180.0)).abs() < 1e-4,
+        "{difference}"
+    );
+    let combined = roadvib::scenario::load_soil_file(&out.join("combined_soil.toml")).unwrap();
+    let vs = |z: f64| roadvib::site_id::profile::vs_at_depth_m_s(&combined, z).unwrap();
+    assert!((vs(4.9) / 180.0 - 1.0).abs() < 1e-4);
+    assert_eq!(vs(5.0), 150.0);
+    assert_eq!(vs(40.0), 150.0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// A channel that is not in the file, an unknown wave and a missing record file are named.
 #[test]
 fn bad_scpt_configurations_are_named() {

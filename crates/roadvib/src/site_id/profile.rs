@@ -50,6 +50,58 @@ pub fn time_averaged_vs_m_s(soil: &SoilProfile, depth_m: f64) -> Option<f64> {
     }
 }
 
+/// `upper` down to `depth_m` and `lower` below it: the profile the report draws from SCPT
+/// near the surface and SASW deeper (§4.4.3, fig. 4.16). `upper`'s layers are cut at
+/// `depth_m` (its half-space continues as a layer when it is shallower), `lower`'s layers
+/// below `depth_m` follow with `lower`'s base. Errors when `depth_m` is not > 0 or reaches a
+/// rigid base of `upper`.
+pub fn stacked_profile(
+    upper: &SoilProfile,
+    depth_m: f64,
+    lower: &SoilProfile,
+) -> Result<SoilProfile, crate::site_id::SiteIdError> {
+    use crate::soil::{Layer, SoilError};
+    crate::site_id::error::check("depth_m", depth_m, depth_m > 0.0, "> 0")?;
+    let as_layer = |base: &Base, thickness_m: f64| match base {
+        Base::Halfspace(h) => Ok(Layer {
+            thickness_m,
+            density_kg_m3: h.density_kg_m3,
+            cs_m_s: h.cs_m_s,
+            cp_m_s: h.cp_m_s,
+            beta_s: h.beta_s,
+            beta_p: h.beta_p,
+        }),
+        Base::Rigid => Err(SoilError::OutOfRange {
+            key: "depth_m".into(),
+            value: depth_m,
+            admissible: "above the rigid base of the upper profile",
+        }),
+    };
+    // The layers of `soil` between `from_m` and `to_m`, its base material filling the rest.
+    let slice = |soil: &SoilProfile, from_m: f64, to_m: f64| -> Result<Vec<Layer>, SoilError> {
+        let mut out = Vec::new();
+        let mut top_m: f64 = 0.0;
+        for l in soil.layers() {
+            let (a, b) = (top_m.max(from_m), (top_m + l.thickness_m).min(to_m));
+            if b > a {
+                out.push(Layer {
+                    thickness_m: b - a,
+                    ..*l
+                });
+            }
+            top_m += l.thickness_m;
+        }
+        let a = top_m.max(from_m);
+        if to_m.is_finite() && to_m > a {
+            out.push(as_layer(soil.base(), to_m - a)?);
+        }
+        Ok(out)
+    };
+    let mut layers = slice(upper, 0.0, depth_m)?;
+    layers.extend(slice(lower, depth_m, f64::INFINITY)?);
+    Ok(SoilProfile::new(layers, *lower.base())?)
+}
+
 /// `V_s30` \[m/s\] (module doc).
 pub fn vs30_m_s(soil: &SoilProfile) -> Option<f64> {
     time_averaged_vs_m_s(soil, 30.0)
@@ -170,6 +222,33 @@ pub fn gpdc_model_text(soil: &SoilProfile) -> Option<String> {
 mod tests {
     use super::*;
     use crate::soil::raw::RawSoil;
+
+    /// Table 4.7 above 3 m, the §3.5.1 half-space below: V_s at every depth is the upper
+    /// profile's above the cut and the lower one's below; a cut below the upper profile's
+    /// layers extends its half-space; a rigid base cannot be cut through.
+    #[test]
+    fn stacked_profile_takes_each_part_on_its_side_of_the_cut() {
+        let (upper, lower) = (
+            SoilProfile::report_table_4_7(),
+            SoilProfile::report_homogeneous(),
+        );
+        let stacked = stacked_profile(&upper, 3.0, &lower).unwrap();
+        for i in 0..200 {
+            let z = 0.05 * i as f64;
+            let want = if z < 3.0 {
+                vs_at_depth_m_s(&upper, z)
+            } else {
+                vs_at_depth_m_s(&lower, z)
+            };
+            assert_eq!(vs_at_depth_m_s(&stacked, z), want, "{z} m");
+        }
+        assert!((stacked.layered_depth_m() - 3.0).abs() < 1e-12);
+        let deep = stacked_profile(&upper, 12.0, &lower).unwrap();
+        assert_eq!(vs_at_depth_m_s(&deep, 11.0), Some(468.0));
+        assert_eq!(vs_at_depth_m_s(&deep, 12.5), Some(150.0));
+        assert!(stacked_profile(&SoilProfile::report_layer_on_rigid_base(), 8.0, &lower).is_err());
+        assert!(stacked_profile(&upper, 0.0, &lower).is_err());
+    }
 
     #[test]
     fn vs30_of_table_4_7_by_hand() {

@@ -290,3 +290,156 @@ fn the_polynomial_curve_smooths_and_reproduces_polynomials() {
     assert!(after < 0.6 * before, "{after} vs {before} (bias {bias})");
     assert!(polynomial_curve(&DispersionCurve::new(exact[..6].to_vec()).unwrap(), 5).is_err());
 }
+
+/// Records of a vertical impact at `x1` and `x1 + d` made with the soil's own Green's
+/// functions (all modes, body waves and the near field): `u_z(r, f)` times a flat source
+/// spectrum to 100 Hz, transformed back (N = 4096 at 1 kHz).
+fn green_setup(soil: &crate::soil::SoilProfile, x1: f64, d: f64) -> Setup {
+    use crate::soil::{axisymmetric_green, LayeredKernel, WavenumberGridParams};
+    let df = RATE_HZ / N as f64;
+    let freqs: Vec<f64> = (1..)
+        .map(|m| m as f64 * df)
+        .take_while(|f| *f <= 100.0)
+        .collect();
+    let kernel = LayeredKernel::new(soil, 0.0, 0.0).unwrap();
+    let g = axisymmetric_green(
+        &kernel,
+        &[x1, x1 + d],
+        &freqs,
+        &WavenumberGridParams::default(),
+    )
+    .unwrap();
+    let record = |i: usize| {
+        let mut s = vec![Complex64::new(0.0, 0.0); N];
+        for m in 0..freqs.len() {
+            s[m + 1] = g.uz[m][i];
+            s[N - m - 1] = s[m + 1].conj();
+        }
+        FftPlanner::new().plan_fft_inverse(N).process(&mut s);
+        s.iter().map(|c| c.re).collect::<Vec<f64>>()
+    };
+    Setup {
+        spacing_m: d,
+        impacts: vec![(record(0), record(1))],
+        sample_rate_hz: RATE_HZ,
+    }
+}
+
+/// On the §3.5.1 half-space (c_s = 150, c_p = 300 m/s, β = 0.025), records from its Green's
+/// functions at (d, 2d), d = 2, 4, 8 m:
+///
+/// - every 8th kept point's phase velocity equals the two-station velocity of the
+///   independent reference route ([`crate::soil::reference`], half-space closed form and
+///   adaptive quadrature) within 1e-4: the processing adds nothing of its own;
+/// - against the Rayleigh velocity c_R the points with λ ≤ 2d are low by up to 4.8 % (at
+///   λ ≈ d, the same for every d: a homogeneous half-space scales with λ alone). That is the
+///   body waves and near field of the exact solution at r_1 = d, not processing: the
+///   reference route gives the same (−3.70 % at d = 2 m, 40 Hz). Within 1.5 % only for
+///   λ ≤ 0.7 d; between 2d and 3d the bias grows to 7 % — the reason for the filter.
+#[test]
+fn green_records_of_a_halfspace_give_the_two_station_velocity() {
+    use crate::soil::reference::{reference_green, ReferenceParams};
+    let soil = crate::soil::SoilProfile::report_homogeneous();
+    let c_r = crate::soil::rayleigh_velocity_halfspace(150.0, 300.0);
+    let params = SaswParams {
+        f_max_hz: 100.0,
+        ..SaswParams::default()
+    };
+    let (mut within_2d, mut within_07d, mut beyond_2d, mut against_reference) =
+        (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
+    for d in [2.0, 4.0, 8.0] {
+        let points = setup_points(&green_setup(&soil, d, d), 0, &params).unwrap();
+        assert!(points.len() > 20, "d = {d}: {} points", points.len());
+        for (i, p) in points.iter().enumerate() {
+            let error = (p.c_phase_m_s / c_r - 1.0).abs();
+            let lambda_per_d = p.c_phase_m_s / p.frequency_hz / d;
+            if lambda_per_d <= 2.0 {
+                within_2d = within_2d.max(error);
+            } else {
+                beyond_2d = beyond_2d.max(error);
+            }
+            if lambda_per_d <= 0.7 {
+                within_07d = within_07d.max(error);
+            }
+            if i % 8 == 0 {
+                let omega = Complex64::new(2.0 * PI * p.frequency_hz, 0.0);
+                let g = reference_green(
+                    &soil,
+                    0.0,
+                    0.0,
+                    &[d, 2.0 * d],
+                    omega,
+                    &ReferenceParams::default(),
+                )
+                .unwrap();
+                let dphi = unwrap_towards((g.uz[0] * g.uz[1].conj()).arg(), p.phase_rad);
+                let c = 2.0 * PI * p.frequency_hz * d / dphi;
+                against_reference = against_reference.max((p.c_phase_m_s / c - 1.0).abs());
+            }
+        }
+    }
+    assert!(against_reference < 1e-4, "{against_reference}");
+    assert!(within_2d > 0.03 && within_2d < 0.055, "λ ≤ 2d: {within_2d}");
+    assert!(within_07d < 0.015, "λ ≤ 0.7 d: {within_07d}");
+    assert!(beyond_2d > within_2d, "2d < λ ≤ 3d: {beyond_2d}");
+}
+
+/// On a soft layer over stiffer soil (2 m at 120 m/s over 250 m/s), records from the Green's
+/// functions give the apparent curve that the modal sum of [`crate::site_id::effective`]
+/// predicts for the same receivers: within 4 % at every kept point with λ ≤ 2d (measured
+/// 3.2 %; 0.5 % for λ < 0.8 d) except at 14–22 Hz, up to 18 % between 2d and 3d. What is
+/// left is what the records hold and the normal-mode sum leaves out: the body waves and near
+/// field (on the half-space, the test above: 4.8 %) and, at 14–22 Hz, the second mode below
+/// its cut-off near 21 Hz (`soil dispersion --modes 2` of this soil: absent at 20 Hz, 248 m/s
+/// at 22 Hz), a leaky mode that only the records carry: up to 10.4 % at d = 8 m.
+#[test]
+fn green_records_of_a_layered_soil_give_the_effective_curve() {
+    use crate::site_id::effective::{unwrapped_phases, TwoReceiverSetup};
+    use crate::soil::{Base, Halfspace, Layer, RayleighModes, SoilProfile};
+    let soil = SoilProfile::new(
+        vec![Layer {
+            thickness_m: 2.0,
+            density_kg_m3: 1800.0,
+            cs_m_s: 120.0,
+            cp_m_s: 240.0,
+            beta_s: 0.02,
+            beta_p: 0.02,
+        }],
+        Base::Halfspace(Halfspace {
+            density_kg_m3: 1900.0,
+            cs_m_s: 250.0,
+            cp_m_s: 500.0,
+            beta_s: 0.02,
+            beta_p: 0.02,
+        }),
+    )
+    .unwrap();
+    let modes = RayleighModes::new(&soil).unwrap();
+    let params = SaswParams {
+        f_max_hz: 100.0,
+        ..SaswParams::default()
+    };
+    let (mut worst, mut beyond, mut leaky) = (0.0_f64, 0.0_f64, 0.0_f64);
+    for d in [2.0, 4.0, 8.0] {
+        let points = setup_points(&green_setup(&soil, d, d), 0, &params).unwrap();
+        assert!(points.len() > 20, "d = {d}: {} points", points.len());
+        let freqs: Vec<f64> = points.iter().map(|p| p.frequency_hz).collect();
+        let setup = TwoReceiverSetup::new(d, 2.0 * d).unwrap();
+        let phases = unwrapped_phases(&soil, &modes, &freqs, &[setup]).unwrap();
+        for (p, dphi) in points.iter().zip(&phases[0]) {
+            let c_eff = 2.0 * PI * p.frequency_hz * d / dphi;
+            let error = (p.c_phase_m_s / c_eff - 1.0).abs();
+            let near_cut_off = (14.0..=22.0).contains(&p.frequency_hz);
+            if p.c_phase_m_s / p.frequency_hz > 2.0 * d {
+                beyond = beyond.max(error);
+            } else if near_cut_off {
+                leaky = leaky.max(error);
+            } else {
+                worst = worst.max(error);
+            }
+        }
+    }
+    assert!(worst < 0.04, "λ ≤ 2d: {worst}");
+    assert!(leaky > worst && leaky < 0.12, "14–22 Hz: {leaky}");
+    assert!(beyond > worst, "2d < λ ≤ 3d: {beyond}");
+}

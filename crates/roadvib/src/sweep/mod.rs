@@ -100,6 +100,12 @@ pub enum SweepError {
     /// A key is not a dotted key, or the scenario text is not TOML.
     #[error(transparent)]
     Edit(#[from] EditError),
+    /// The scenario's soil is an ensemble: a sweep predicts one soil per case.
+    #[error("the scenario gives {key}: a sweep predicts one soil per case; sweep the nominal soil (remove {key}), or run each case's ensemble with `roadvib run`")]
+    SoilEnsemble {
+        /// `soil.ensemble` or `soil.uncertainty`.
+        key: &'static str,
+    },
     /// A key is swept twice.
     #[error("`{key}` is swept twice: give all its values in one list")]
     DuplicateKey {
@@ -300,6 +306,12 @@ impl Sweep {
         for (i, a) in axes.iter().enumerate() {
             if axes[..i].iter().any(|b| b.key == a.key) {
                 return Err(SweepError::DuplicateKey { key: a.key.clone() });
+            }
+        }
+        let doc = ScenarioDocument::parse(text)?;
+        for key in ["soil.ensemble", "soil.uncertainty"] {
+            if doc.get(key)?.is_some() {
+                return Err(SweepError::SoilEnsemble { key });
             }
         }
         let count = axes

@@ -398,3 +398,17 @@ fn bad_sweeps_are_errors() {
     assert!(e.message.contains("did you mean"), "{}", e.message);
     assert_eq!(s.image_distance_m(), None);
 }
+
+/// A soil ensemble is refused: a sweep predicts one soil per case.
+#[test]
+fn a_soil_ensemble_is_refused() {
+    let text = format!("{}\n[soil.uncertainty]\ncount = 4\n", short_plateau());
+    let axes = vec![SweepAxis::parse("vehicle.speed_m_s=8,10").unwrap()];
+    let e = Sweep::new(&text, Path::new("."), "p.toml", axes)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("soil.uncertainty") && e.contains("roadvib run"),
+        "{e}"
+    );
+}

@@ -8,7 +8,9 @@ use crate::plot::{line_plot, Figure, Scale, Series};
 use crate::progress::Progress;
 use crate::run_tables::receiver_tag;
 use anyhow::Result;
-use roadvib::prediction::{predict_soil_ensemble, SoilEnsembleOptions, SoilEnsemblePrediction};
+use roadvib::prediction::{
+    predict_soil_ensemble, PlanOptions, SoilEnsembleOptions, SoilEnsemblePrediction,
+};
 use roadvib::scenario::Scenario;
 use roadvib::soil::uncertainty::{SoilUncertainty, UncertaintySource};
 use roadvib::soil::{Base, SoilProfile};
@@ -26,17 +28,38 @@ pub const SOIL_MEMBERS_CSV: &str = "soil_members.csv";
 /// What the spread is, in every output.
 pub const SPREAD_NOTE: &str = "the spread due to the soil alone: vehicle, road and profile are the scenario's in every member";
 
-/// Runs the soil ensemble of `scenario` and writes its files into `out` (the staging folder
-/// of `results_in`, [`crate::outdir::Staged`]).
-pub fn run(
-    scenario: &Scenario,
-    out: &Path,
-    results_in: &Path,
-    plot: bool,
-    store: Option<&SiteStore>,
-    progress: &Progress,
-    quiet: bool,
-) -> Result<()> {
+/// How `run` runs a soil ensemble: the command's options.
+pub struct EnsembleRun<'a> {
+    /// The staging folder the files go to ([`crate::outdir::Staged`]).
+    pub out: &'a Path,
+    /// The folder named to the user.
+    pub results_in: &'a Path,
+    /// Draw the figures.
+    pub plot: bool,
+    /// The site store.
+    pub store: Option<&'a SiteStore>,
+    /// Progress on stderr.
+    pub progress: &'a Progress,
+    /// No table or warnings on the terminal.
+    pub quiet: bool,
+    /// The checks every member is planned with.
+    pub plan: PlanOptions,
+    /// Refuse to write when a member warns.
+    pub warnings_as_errors: bool,
+}
+
+/// Runs the soil ensemble of `scenario` and writes its files.
+pub fn run(scenario: &Scenario, options: &EnsembleRun) -> Result<()> {
+    let EnsembleRun {
+        out,
+        results_in,
+        plot,
+        store,
+        progress,
+        quiet,
+        plan,
+        warnings_as_errors,
+    } = *options;
     let Some(uncertainty) = &scenario.site.soil_uncertainty else {
         anyhow::bail!("the scenario has no soil ensemble");
     };
@@ -51,13 +74,33 @@ pub fn run(
                 progress: None,
             },
             members: Some(&advance),
+            plan,
         },
     );
     bar.finish_and_clear();
     let prediction = result?;
+    let messages: Vec<String> = prediction
+        .warnings
+        .iter()
+        .zip(&prediction.warning_members)
+        .map(|(w, m)| {
+            format!(
+                "{w} (soil members {}: {} of {total})",
+                member_list(m),
+                m.len()
+            )
+        })
+        .collect();
+    if warnings_as_errors && !messages.is_empty() {
+        anyhow::bail!(
+            "--warnings-as-errors: the soil members raised {} kind(s) of warning, nothing was written:\n{}",
+            messages.len(),
+            messages.iter().map(|m| format!("  {m}")).collect::<Vec<_>>().join("\n")
+        );
+    }
     if !quiet {
-        for w in &prediction.warnings {
-            eprintln!("warning: {w}");
+        for m in &messages {
+            eprintln!("warning: {m}");
         }
     }
     let title = format!(
@@ -85,6 +128,7 @@ pub fn run(
     };
     let summary = serde_json::json!({
         "note": SPREAD_NOTE,
+        "inputs": crate::run_summary::inputs_json(scenario),
         "soil_members": total,
         "members_from_store": prediction.members_from_store(),
         "equally_weighted": uncertainty.equally_weighted(),
@@ -94,7 +138,7 @@ pub fn run(
         "dt_s": scenario.source.grid.dt_s,
         "n_samples": scenario.source.grid.n,
         "timings_s": {"sites": prediction.timings.site_s, "synthesis": prediction.timings.synthesis_s},
-        "warnings": prediction.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
+        "warnings": messages,
         "outputs": outputs,
         "receivers": prediction.summaries,
     });
@@ -107,6 +151,15 @@ pub fn run(
         println!("results in {}", results_in.display());
     }
     Ok(())
+}
+
+/// Member indices as `0, 3, 7` (the first 10, then `…`).
+fn member_list(members: &[usize]) -> String {
+    let mut text: Vec<String> = members.iter().take(10).map(|m| m.to_string()).collect();
+    if members.len() > 10 {
+        text.push("…".into());
+    }
+    text.join(", ")
 }
 
 /// `ppv_members.csv`: `member, weight`, then `ppv_{x,y,z,vector}_<receiver>_m_s`.
@@ -150,8 +203,8 @@ fn write_ppv_members(
     )
 }
 
-/// `soil_members.csv`: `member, weight`, then per layer `h, c_s, c_p, β_s, β_p`, then the
-/// half-space's `c_s, c_p, β_s, β_p` (members of one profile shape: the same number of
+/// `soil_members.csv`: `member, weight`, then per layer `h, ρ, c_s, c_p, β_s, β_p`, then the
+/// half-space's `ρ, c_s, c_p, β_s, β_p` (members of one profile shape: the same number of
 /// layers; an ensemble of mixed shapes gets the widest, empty cells as NaN).
 fn write_soil_members(out: &Path, title: &str, u: &SoilUncertainty) -> Result<()> {
     let layers = u
@@ -162,11 +215,18 @@ fn write_soil_members(out: &Path, title: &str, u: &SoilUncertainty) -> Result<()
         .unwrap_or(0);
     let mut header = vec!["member".to_string(), "weight".to_string()];
     for i in 0..layers {
-        for k in ["thickness_m", "cs_m_s", "cp_m_s", "beta_s", "beta_p"] {
+        for k in [
+            "thickness_m",
+            "density_kg_m3",
+            "cs_m_s",
+            "cp_m_s",
+            "beta_s",
+            "beta_p",
+        ] {
             header.push(format!("layer{}_{k}", i + 1));
         }
     }
-    for k in ["cs_m_s", "cp_m_s", "beta_s", "beta_p"] {
+    for k in ["density_kg_m3", "cs_m_s", "cp_m_s", "beta_s", "beta_p"] {
         header.push(format!("halfspace_{k}"));
     }
     let h: Vec<&str> = header.iter().map(String::as_str).collect();
@@ -174,13 +234,22 @@ fn write_soil_members(out: &Path, title: &str, u: &SoilUncertainty) -> Result<()
         let mut row = vec![i as f64, weight];
         for j in 0..layers {
             match soil.layers().get(j) {
-                Some(l) => row.extend([l.thickness_m, l.cs_m_s, l.cp_m_s, l.beta_s, l.beta_p]),
-                None => row.extend([f64::NAN; 5]),
+                Some(l) => row.extend([
+                    l.thickness_m,
+                    l.density_kg_m3,
+                    l.cs_m_s,
+                    l.cp_m_s,
+                    l.beta_s,
+                    l.beta_p,
+                ]),
+                None => row.extend([f64::NAN; 6]),
             }
         }
         match soil.base() {
-            Base::Halfspace(h) => row.extend([h.cs_m_s, h.cp_m_s, h.beta_s, h.beta_p]),
-            Base::Rigid => row.extend([f64::NAN; 4]),
+            Base::Halfspace(h) => {
+                row.extend([h.density_kg_m3, h.cs_m_s, h.cp_m_s, h.beta_s, h.beta_p])
+            }
+            Base::Rigid => row.extend([f64::NAN; 5]),
         }
         row
     };
@@ -188,7 +257,7 @@ fn write_soil_members(out: &Path, title: &str, u: &SoilUncertainty) -> Result<()
         &out.join(SOIL_MEMBERS_CSV),
         &[
             title.to_string(),
-            "the soil of every member (densities as the nominal soil's); a rigid base has NaN half-space columns".into(),
+            "the soil of every member; a member with fewer layers, or a rigid base, has NaN columns".into(),
         ],
         &h,
         &["member"],

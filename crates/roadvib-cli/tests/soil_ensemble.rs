@@ -70,6 +70,21 @@ fn a_folder_of_soils_runs_each_member_like_a_single_run() {
     assert_eq!(summary["kind"], "roadvib-soil-ensemble-summary");
     assert_eq!(summary["soil_members"], 3);
     assert!(summary["note"].as_str().unwrap().contains("soil alone"));
+    let files = summary["inputs"]["files"].as_array().unwrap();
+    let roles: Vec<&str> = files.iter().map(|f| f["role"].as_str().unwrap()).collect();
+    assert_eq!(
+        roles,
+        [
+            "scenario",
+            "soil.ensemble[0]",
+            "soil.ensemble[1]",
+            "soil.ensemble[2]"
+        ]
+    );
+    assert!(files[1]["path"]
+        .as_str()
+        .unwrap()
+        .ends_with("model_01.toml"));
     for name in ["ppv_members.csv", "soil_members.csv"] {
         assert!(out.join(name).is_file(), "{name}");
     }
@@ -131,7 +146,9 @@ fn a_folder_of_soils_runs_each_member_like_a_single_run() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Refused before any work, naming what to change: `--report`, a statistical method, both
+/// Refused, with nothing written, naming what to change: `--warnings-as-errors` when a member
+/// warns (the FE7's rear axle leaves the plateau's road in every member, with which members
+/// in the message), `--report`, a statistical method, both
 /// ensemble and distributions, a folder without soil files, a weight of 0, a member file with
 /// a bad value.
 #[test]
@@ -144,7 +161,13 @@ fn soil_ensembles_refuse_what_they_cannot_do() {
     std::fs::create_dir(dir.join("empty")).unwrap();
     std::fs::write(dir.join("good.toml"), halfspace(140.0, 0.02)).unwrap();
     std::fs::write(dir.join("bad.toml"), halfspace(-5.0, 0.02)).unwrap();
-    let cases: [(&str, String, &[&str], &str); 6] = [
+    let cases: [(&str, String, &[&str], &str); 7] = [
+        (
+            "warnings",
+            format!("{base}\n{nominal}{spread}"),
+            &["--warnings-as-errors"],
+            "--warnings-as-errors: the soil members raised",
+        ),
         ("report", format!("{base}\n{nominal}{spread}"), &["--report"], "--report and --ppv-limit-mm-s take one prediction"),
         (
             "method",
@@ -188,6 +211,9 @@ fn soil_ensembles_refuse_what_they_cannot_do() {
         let e = stderr(&o);
         assert!(!o.status.success() && e.contains(message), "{name}: {e}");
         assert!(!out.exists(), "{name}: something was written");
+        if name == "warnings" {
+            assert!(e.contains("(soil members 0, 1, 2, 3: 4 of 4)"), "{e}");
+        }
         if name == "member" {
             assert!(e.contains("bad.toml") && e.contains("cs_m_s = -5"), "{e}");
         }

@@ -162,12 +162,19 @@ pub fn run(args: RunArgs) -> Result<()> {
     if site.soil_uncertainty.is_some() {
         crate::run_soil_ensemble::run(
             &scenario,
-            &out,
-            &args.out,
-            args.plot,
-            store.as_ref(),
-            &progress,
-            args.quiet,
+            &crate::run_soil_ensemble::EnsembleRun {
+                out: &out,
+                results_in: &args.out,
+                plot: args.plot,
+                store: store.as_ref(),
+                progress: &progress,
+                quiet: args.quiet,
+                plan: PlanOptions {
+                    max_memory_bytes: args.max_memory.or(defaults.max_memory_bytes),
+                    ..defaults
+                },
+                warnings_as_errors: args.warnings_as_errors,
+            },
         )?;
         return staged.commit();
     }

@@ -17,7 +17,8 @@
 //! sampling error of the count used; it needs `n p (1 − p)` of a few units (about 100
 //! members for the 5 % and 95 % quantiles).
 
-use super::{predict, PredictOptions, Prediction, StageTimings};
+use super::plan::{plan, PlanOptions};
+use super::{predict_planned, PredictOptions, Prediction, StageTimings};
 use crate::assess::of_prediction::assess_prediction;
 use crate::assess::{Quantity, ResultComponent, Standard, Unit, Verdict};
 use crate::geometry::Receiver;
@@ -39,6 +40,9 @@ pub struct SoilEnsembleOptions<'a> {
     pub predict: PredictOptions<'a>,
     /// Told the progress over the members, one unit per member.
     pub members: Option<&'a dyn Observer>,
+    /// The checks every member is planned with before any is computed (the caller's memory
+    /// limit).
+    pub plan: PlanOptions,
 }
 
 /// What one member gave.
@@ -136,6 +140,8 @@ pub struct SoilEnsemblePrediction {
     /// The warnings of the members, each kind once (as the first member to raise it words
     /// it: the numbers of other members differ a little).
     pub warnings: Vec<Warning>,
+    /// For each of `warnings`, the members (indices) that raised that kind.
+    pub warning_members: Vec<Vec<usize>>,
     /// Summed over the members: the sites (`site_s`) and the rest (`synthesis_s`).
     pub timings: StageTimings,
 }
@@ -159,6 +165,18 @@ pub enum SoilEnsembleError {
     StatisticalMethod {
         /// The method.
         method: &'static str,
+    },
+    /// A member's PPV is not a finite number.
+    #[error("soil member {index} ({label}): the PPV at receiver {receiver} is {value}: check that member's soil")]
+    NotFinite {
+        /// Its index.
+        index: usize,
+        /// Its label.
+        label: String,
+        /// The receiver's index.
+        receiver: usize,
+        /// The value.
+        value: f64,
     },
     /// A member failed.
     #[error("soil member {index} ({label}): {cause}")]
@@ -202,30 +220,63 @@ pub fn predict_soil_ensemble(
     let mut base = scenario.clone();
     base.site.soil_uncertainty = None;
     let total = uncertainty.members.len();
-    let mut members = Vec::with_capacity(total);
-    let mut assessments = Vec::with_capacity(total);
-    let mut warnings: Vec<Warning> = Vec::new();
-    let mut timings = StageTimings::default();
+    let failed = |index: usize, cause: crate::Error| SoilEnsembleError::Member {
+        index,
+        label: uncertainty.members[index].label.clone(),
+        cause: Box::new(cause),
+    };
+    // Every member is checked before any is computed: a member refused by the plan (memory,
+    // critical speed) stops the run before the others' work.
+    let mut planned = Vec::with_capacity(total);
     for (index, member) in uncertainty.members.iter().enumerate() {
         let mut one = base.clone();
         one.site.soil = member.soil.clone();
-        let failed = |cause: crate::Error| SoilEnsembleError::Member {
-            index,
-            label: member.label.clone(),
-            cause: Box::new(cause),
-        };
-        let p: Prediction = predict(&one, &options.predict).map_err(failed)?;
+        let checked = plan(&one, &options.plan)
+            .map_err(|e| failed(index, super::PredictionError::from(e).into()))?;
+        planned.push((one, checked));
+    }
+    let mut members = Vec::with_capacity(total);
+    let mut assessments = Vec::with_capacity(total);
+    let mut warnings: Vec<Warning> = Vec::new();
+    let mut warning_members: Vec<Vec<usize>> = Vec::new();
+    let mut timings = StageTimings::default();
+    for (index, (member, (one, checked))) in uncertainty.members.iter().zip(planned).enumerate() {
+        let p: Prediction =
+            predict_planned(&one, &checked, &options.predict).map_err(|e| failed(index, e))?;
         for w in &p.warnings {
-            if !warnings.iter().any(|k| k.code() == w.code()) {
-                warnings.push(w.clone());
+            match warnings.iter().position(|k| k.code() == w.code()) {
+                Some(k) => {
+                    if warning_members[k].last() != Some(&index) {
+                        warning_members[k].push(index);
+                    }
+                }
+                None => {
+                    warnings.push(w.clone());
+                    warning_members.push(vec![index]);
+                }
             }
+        }
+        let not_finite = p.ppv.iter().enumerate().find_map(|(r, s)| {
+            [s.x.ppv_m_s, s.y.ppv_m_s, s.z.ppv_m_s, s.vector_sum.ppv_m_s]
+                .into_iter()
+                .find(|v| !v.is_finite())
+                .map(|v| (r, v))
+        });
+        if let Some((receiver, value)) = not_finite {
+            return Err(SoilEnsembleError::NotFinite {
+                index,
+                label: member.label.clone(),
+                receiver,
+                value,
+            }
+            .into());
         }
         timings.site_s += p.timings.site_s;
         timings.synthesis_s += p.timings.synthesis_s;
         timings.post_processing_s += p.timings.post_processing_s;
         if let Some(request) = &scenario.assessment {
             let report = assess_prediction(Some(request), &one.site, &p, None)
-                .map_err(|e| failed(crate::Error::from(e)))?;
+                .map_err(|e| failed(index, crate::Error::from(e)))?;
             assessments.push(report);
         }
         members.push(MemberOutcome {
@@ -286,6 +337,7 @@ pub fn predict_soil_ensemble(
         members,
         summaries,
         warnings,
+        warning_members,
         timings,
     })
 }
@@ -341,6 +393,7 @@ fn assessment_spread(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::prediction::predict;
     use crate::scenario::{examples, ScenarioDocument};
     use crate::soil::{Base, SoilProfile};
     use std::path::Path;

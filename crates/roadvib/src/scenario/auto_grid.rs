@@ -60,7 +60,16 @@ pub fn holds(
         .iter()
         .flat_map(|(_, s)| s.values.iter().map(|v| v.abs()))
         .fold(0.0, f64::max);
-    let slowest = site.soil.min_surface_wave_velocity_m_s();
+    // A soil ensemble's record must hold the slowest member's waves too.
+    let slowest =
+        site.soil_uncertainty
+            .as_ref()
+            .map_or(site.soil.min_surface_wave_velocity_m_s(), |u| {
+                u.members
+                    .iter()
+                    .map(|m| m.soil.min_surface_wave_velocity_m_s())
+                    .fold(site.soil.min_surface_wave_velocity_m_s(), f64::min)
+            });
     let record_end_s = grid.t_start_s + grid.duration_s();
     for (y0, s) in &signals {
         let Some(last) = s

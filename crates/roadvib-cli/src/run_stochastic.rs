@@ -83,6 +83,7 @@ pub fn run(
     }
     let mut summary = serde_json::json!({
         "method": method_name(prediction.method),
+        "inputs": crate::run_summary::inputs_json(scenario),
         "speed_m_s": scenario.source.speed_m_s,
         "dt_s": prediction.grid.dt_s,
         "n_samples": prediction.grid.n,

@@ -67,14 +67,6 @@ pub fn write_summary(
             "level_reference_m_s": REFERENCE_VELOCITY_ISO_1683_M_S,
         })
     });
-    let files: Vec<Value> = scenario
-        .inputs
-        .iter()
-        .map(|f| {
-            json!({"role": f.role, "path": f.path.display().to_string(),
-                   "size_bytes": f.size_bytes, "sha256": f.sha256})
-        })
-        .collect();
     let t = info.timings;
     let command_line: Vec<String> = std::env::args_os()
         .map(|a| a.to_string_lossy().into_owned())
@@ -86,11 +78,7 @@ pub fn write_summary(
         "roadvib_version": env!("CARGO_PKG_VERSION"),
         "command_line": command_line,
         "input": scenario.file.display().to_string(),
-        "inputs": {
-            "sha256": scenario.inputs_sha256(),
-            "note": "sha256 of the lines '<file sha256>  <role>' (one per file, in this order, each ending in a newline): the same bytes give the same digest wherever the files lie",
-            "files": files,
-        },
+        "inputs": inputs_json(scenario),
         "vehicle": source.vehicle.name(),
         "speed_m_s": source.speed_m_s,
         "x_source_m": site.x_source_m,
@@ -141,4 +129,22 @@ pub fn write_summary(
         &dir.join(SUMMARY_JSON),
         &json_document(&RUN_SUMMARY, summary),
     )
+}
+
+/// The `inputs` object of a run's summary: the combined digest and every input file (the
+/// scenario, a measured profile, the soil ensemble's members) with its SHA-256.
+pub fn inputs_json(scenario: &Scenario) -> Value {
+    let files: Vec<Value> = scenario
+        .inputs
+        .iter()
+        .map(|f| {
+            json!({"role": f.role, "path": f.path.display().to_string(),
+                   "size_bytes": f.size_bytes, "sha256": f.sha256})
+        })
+        .collect();
+    json!({
+        "sha256": scenario.inputs_sha256(),
+        "note": "sha256 of the lines '<file sha256>  <role>' (one per file, in this order, each ending in a newline): the same bytes give the same digest wherever the files lie",
+        "files": files,
+    })
 }

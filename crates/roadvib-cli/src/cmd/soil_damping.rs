@@ -31,6 +31,12 @@ pub fn damping_command(args: DampingArgs) -> Result<()> {
     crate::outdir::check_target(&args.out, args.force)?;
     crate::outdir::check_inputs_outside(&args.out, &[args.config.as_path()])?;
     let config = DampingConfig::from_path(&args.config)?;
+    let soil_path = args
+        .config
+        .parent()
+        .unwrap_or(std::path::Path::new("."))
+        .join(&config.soil_file);
+    crate::outdir::check_inputs_outside(&args.out, &[soil_path.as_path()])?;
     let (frequencies, amplitudes) = receiver_amplitudes(&config.records, &config.params)
         .with_context(|| args.config.display().to_string())?;
     let estimate = estimate_damping(

@@ -120,10 +120,14 @@ pub fn invert_command(args: InvertArgs) -> Result<()> {
     let out = staged.path().to_path_buf();
     let version = env!("CARGO_PKG_VERSION");
     let origin = format!(
-        "roadvib {version} soil invert: {} --layers {} --seed {}",
+        "roadvib {version} soil invert: {} --layers {} --seed {} --forward {}{}",
         args.dispersion.display(),
         args.layers,
-        args.seed
+        args.seed,
+        args.forward,
+        args.setups
+            .as_ref()
+            .map_or(String::new(), |s| format!(" --setups {s}"))
     );
     let best = &inversion.best;
     let best_comments = vec![

@@ -55,7 +55,8 @@ pub struct DampingParams {
     /// Most frequencies used (picked evenly in `ln f` from the bins with power): each costs
     /// about `SCAN_POINTS + 25` Green's functions.
     pub max_frequencies: usize,
-    /// A bin is used when every receiver's power is at least this fraction of its largest.
+    /// A bin is used when every receiver's power is at least this fraction (> 0) of its
+    /// largest.
     pub min_relative_power: f64,
     /// Smallest `β` searched.
     pub beta_min: f64,
@@ -98,8 +99,8 @@ impl DampingParams {
         check(
             "min_relative_power",
             self.min_relative_power,
-            (0.0..1.0).contains(&self.min_relative_power),
-            "in [0, 1)",
+            self.min_relative_power > 0.0 && self.min_relative_power < 1.0,
+            "in (0, 1): a bin without power has no amplitude to fit",
         )?;
         check("beta_min", self.beta_min, self.beta_min > 0.0, "> 0")?;
         check(
@@ -111,8 +112,8 @@ impl DampingParams {
         check(
             "beta_tolerance",
             self.beta_tolerance,
-            self.beta_tolerance > 0.0,
-            "> 0",
+            self.beta_tolerance >= 1e-9 * self.beta_max,
+            ">= 1e-9 beta_max (a finer bracket is below the rounding of β)",
         )
     }
 }

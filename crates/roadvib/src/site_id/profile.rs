@@ -97,6 +97,14 @@ pub fn stacked_profile(
         }
         Ok(out)
     };
+    if matches!(lower.base(), Base::Rigid) && lower.layered_depth_m() <= depth_m {
+        return Err(SoilError::OutOfRange {
+            key: "depth_m".into(),
+            value: depth_m,
+            admissible: "above the rigid base of the lower profile",
+        }
+        .into());
+    }
     let mut layers = slice(upper, 0.0, depth_m)?;
     layers.extend(slice(lower, depth_m, f64::INFINITY)?);
     Ok(SoilProfile::new(layers, *lower.base())?)
@@ -248,6 +256,8 @@ mod tests {
         assert_eq!(vs_at_depth_m_s(&deep, 12.5), Some(150.0));
         assert!(stacked_profile(&SoilProfile::report_layer_on_rigid_base(), 8.0, &lower).is_err());
         assert!(stacked_profile(&upper, 0.0, &lower).is_err());
+        // the rigid base of §3.5.7's layer lies at 5 m: a cut at 6 m would move it
+        assert!(stacked_profile(&upper, 6.0, &SoilProfile::report_layer_on_rigid_base()).is_err());
     }
 
     #[test]

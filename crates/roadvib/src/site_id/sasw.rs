@@ -307,7 +307,7 @@ pub fn line_setups(
     for (i, x) in distances_m.iter().enumerate() {
         let previous = if i == 0 { 0.0 } else { distances_m[i - 1] };
         check(
-            &format!("receivers[{i}].distance_m"),
+            &format!("distances_m[{i}]"),
             *x,
             *x > previous,
             "> 0 and greater than the previous receiver's",

@@ -134,6 +134,14 @@ impl SaswConfig {
             bins_per_octave: raw.bins_per_octave.unwrap_or(d.bins_per_octave),
         };
         params.validate().map_err(|e| in_file(&file, e))?;
+        if let Some(degree) = raw.polynomial_degree {
+            check(
+                &format!("{file}: polynomial_degree"),
+                degree as f64,
+                (1..=10).contains(&degree),
+                "1 … 10",
+            )?;
+        }
         if raw.setups.is_empty() && raw.lines.is_empty() {
             return Err(SiteIdError::TooFew {
                 what: format!("{file}: [[setups]] and [[lines]]"),
@@ -238,14 +246,6 @@ impl SaswConfig {
                 super::line_setups(&line.distances_m, &impacts, sample_rate_hz, pairs)
                     .map_err(|e| in_file(&format!("{file}: lines[{i}]"), e))?,
             );
-        }
-        if let Some(degree) = raw.polynomial_degree {
-            check(
-                &format!("{file}: polynomial_degree"),
-                degree as f64,
-                (1..=10).contains(&degree),
-                "1 … 10",
-            )?;
         }
         Ok(Self {
             params,

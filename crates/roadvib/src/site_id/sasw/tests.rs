@@ -220,7 +220,7 @@ fn a_line_of_receivers_gives_the_curve_back() {
     )
     .unwrap_err()
     .to_string()
-    .starts_with("receivers[1].distance_m = 2"));
+    .starts_with("distances_m[1] = 2"));
 }
 
 /// A degree-5 polynomial in ln f is reproduced to 1e-9; on the disba curve with 3 % noise

@@ -70,6 +70,12 @@ pub fn run(command: SiteCommand) -> Result<()> {
 fn transfer(args: TransferArgs) -> Result<()> {
     crate::outdir::check_target(&args.out, args.force)?;
     let site = SiteScenario::from_path(&args.scenario)?;
+    if site.soil_uncertainty.is_some() {
+        bail!(
+            "{}: [soil] ensemble or [soil.uncertainty]: site transfer tabulates one soil; give a scenario with one soil (a member's file, or the nominal soil without the uncertainty)",
+            args.scenario.display()
+        );
+    }
     roadvib::prediction::plan::check_site(&site)?;
     let speed = match (args.speed_m_s, site.speed_m_s) {
         (Some(v), _) | (None, Some(v)) => v,

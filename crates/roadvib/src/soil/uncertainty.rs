@@ -20,6 +20,10 @@
 //! cs_m_s = { distribution = "lognormal", cov = 0.05 }
 //! ```
 //!
+//! A folder of `soil invert` holds its 20 best accepted models: their spread is that of the
+//! best fits, and 20 members give wide intervals for the 5 % and 95 % quantiles
+//! ([`crate::prediction::predict_soil_ensemble`]); distributions draw any count.
+//!
 //! # Distributions
 //!
 //! - `lognormal`, `cov = V`: the nominal value times `exp(σ z)`, `σ = sqrt(ln(1 + V²))`, `z`

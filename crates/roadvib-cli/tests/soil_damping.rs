@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{json, roadvib, scratch, stderr};
+use common::{json, roadvib, scratch, stderr, write_channels_csv};
 use num_complex::Complex64;
 use roadvib::soil::{axisymmetric_green, LayeredKernel, SoilProfile, WavenumberGridParams};
 use rustfft::FftPlanner;
@@ -84,20 +84,13 @@ fn write_test(dir: &Path) {
     }
     std::fs::write(dir.join("damping.toml"), config).unwrap();
     for (hit, gain) in [(1, 1.0), (2, 0.6)] {
-        let rec = records(&truth, gain);
-        let mut text = String::from("t_s");
-        for r in DISTANCES_M {
-            write!(text, ",r{r}").unwrap();
-        }
-        text.push('\n');
-        for j in 0..N {
-            write!(text, "{:.6}", j as f64 / RATE_HZ).unwrap();
-            for v in &rec {
-                write!(text, ",{:.12e}", v[j]).unwrap();
-            }
-            text.push('\n');
-        }
-        std::fs::write(dir.join(format!("hit{hit}.csv")), text).unwrap();
+        let names: Vec<String> = DISTANCES_M.iter().map(|r| format!("r{r}")).collect();
+        write_channels_csv(
+            &dir.join(format!("hit{hit}.csv")),
+            RATE_HZ,
+            &names,
+            &records(&truth, gain),
+        );
     }
 }
 

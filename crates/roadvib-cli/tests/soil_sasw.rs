@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{json, roadvib, scratch, stderr};
+use common::{json, roadvib, scratch, stderr, write_channels_csv};
 use num_complex::Complex64;
 use rustfft::FftPlanner;
 use std::f64::consts::PI;
@@ -200,19 +200,8 @@ fn a_line_of_receivers_and_its_polynomial_curve() {
     let table = disba_two_layers();
     let x = [2.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0, 32.0, 40.0, 48.0];
     let records: Vec<Vec<f64>> = x.iter().map(|&xi| record(&table, xi, 1.0)).collect();
-    let mut text = String::from("t_s");
-    for xi in x {
-        write!(text, ",r{xi}").unwrap();
-    }
-    text.push('\n');
-    for i in 0..N {
-        write!(text, "{:.6}", i as f64 / RATE_HZ).unwrap();
-        for r in &records {
-            write!(text, ",{:.12e}", r[i]).unwrap();
-        }
-        text.push('\n');
-    }
-    std::fs::write(dir.join("line.csv"), text).unwrap();
+    let names: Vec<String> = x.iter().map(|xi| format!("r{xi}")).collect();
+    write_channels_csv(&dir.join("line.csv"), RATE_HZ, &names, &records);
     let channels: Vec<String> = x.iter().map(|xi| format!("\"r{xi}\"")).collect();
     let distances: Vec<String> = x.iter().map(|xi| format!("{xi:.1}")).collect();
     let config = format!(

@@ -30,3 +30,18 @@ pub fn stderr(o: &Output) -> String {
 pub fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
+
+/// Writes `records` (one per channel, equal lengths) as a CSV file `t_s,<names>…` sampled
+/// at `rate_hz`, the format `roadvib measure` and the site-test commands read.
+pub fn write_channels_csv(path: &Path, rate_hz: f64, names: &[String], records: &[Vec<f64>]) {
+    use std::fmt::Write as _;
+    let mut text = format!("t_s,{}\n", names.join(","));
+    for j in 0..records.first().map_or(0, Vec::len) {
+        write!(text, "{:.6}", j as f64 / rate_hz).unwrap();
+        for r in records {
+            write!(text, ",{:.12e}", r[j]).unwrap();
+        }
+        text.push('\n');
+    }
+    std::fs::write(path, text).unwrap();
+}

@@ -35,9 +35,9 @@
 //! - G. J. Rix, C. G. Lai, A. W. Spang, "In situ measurement of damping ratio using surface
 //!   waves", J. Geotech. Geoenviron. Eng. 126(5), 472–480 (2000).
 
-use super::error::{check, SiteIdError};
+use super::error::{check, check_band, SiteIdError};
 use crate::fourier::{forward_real, Signal};
-use crate::soil::{axisymmetric_green, Base, LayeredKernel, SoilProfile, WavenumberGridParams};
+use crate::soil::{axisymmetric_green, LayeredKernel, SoilProfile, WavenumberGridParams};
 use rayon::prelude::*;
 
 pub mod config;
@@ -83,13 +83,7 @@ impl Default for DampingParams {
 impl DampingParams {
     /// Checks the ranges.
     pub fn validate(&self) -> Result<(), SiteIdError> {
-        check("f_min_hz", self.f_min_hz, self.f_min_hz > 0.0, "> 0")?;
-        check(
-            "f_max_hz",
-            self.f_max_hz,
-            self.f_max_hz > self.f_min_hz,
-            "> f_min_hz",
-        )?;
+        check_band(self.f_min_hz, self.f_max_hz)?;
         check(
             "max_frequencies",
             self.max_frequencies as f64,
@@ -144,28 +138,6 @@ pub struct DampingEstimate {
     pub beta_std_error: f64,
     /// The profile with `β_s = β_p = beta` in every material.
     pub soil: SoilProfile,
-}
-
-/// `soil` with the damping ratio `beta` in shear and compression in every material.
-pub fn with_uniform_damping(soil: &SoilProfile, beta: f64) -> Result<SoilProfile, SiteIdError> {
-    let layers = soil
-        .layers()
-        .iter()
-        .map(|l| crate::soil::Layer {
-            beta_s: beta,
-            beta_p: beta,
-            ..*l
-        })
-        .collect();
-    let base = match soil.base() {
-        Base::Halfspace(h) => Base::Halfspace(crate::soil::Halfspace {
-            beta_s: beta,
-            beta_p: beta,
-            ..*h
-        }),
-        Base::Rigid => Base::Rigid,
-    };
-    Ok(SoilProfile::new(layers, base)?)
 }
 
 /// The frequencies of the one-sided spectrum of `records[impact][receiver]` (all on one grid)
@@ -281,7 +253,7 @@ fn misfit(
     frequency_hz: f64,
     ln_amplitudes: &[f64],
 ) -> Result<f64, SiteIdError> {
-    let damped = with_uniform_damping(soil, beta)?;
+    let damped = soil.with_uniform_damping(beta)?;
     let kernel = LayeredKernel::new(&damped, 0.0, 0.0)?;
     let g = axisymmetric_green(
         &kernel,
@@ -410,7 +382,7 @@ pub fn estimate_damping(
         beta,
         beta_scatter,
         beta_std_error: beta_scatter / n.sqrt(),
-        soil: with_uniform_damping(soil, beta)?,
+        soil: soil.with_uniform_damping(beta)?,
     })
 }
 

@@ -165,28 +165,6 @@ fn mean_shear_damping(profile: &SoilProfile) -> f64 {
     values.iter().sum::<f64>() / values.len() as f64
 }
 
-/// The same profile without damping (the kernel whose residues are the elastic modes').
-fn undamped(profile: &SoilProfile) -> Result<SoilProfile, SiteIdError> {
-    let layers = profile
-        .layers()
-        .iter()
-        .map(|l| crate::soil::Layer {
-            beta_s: 0.0,
-            beta_p: 0.0,
-            ..*l
-        })
-        .collect();
-    let base = match profile.base() {
-        Base::Halfspace(h) => Base::Halfspace(crate::soil::Halfspace {
-            beta_s: 0.0,
-            beta_p: 0.0,
-            ..*h
-        }),
-        Base::Rigid => Base::Rigid,
-    };
-    Ok(SoilProfile::new(layers, base)?)
-}
-
 /// Effective phase velocities (module doc) of `profile` for the points `(f, c_observed)`:
 /// per point, the mean over the `setups` whose filter admits the observed wavelength (the
 /// nearest set-up in `log(λ/d)` if none does). `None` where the unwrapped phase is not
@@ -240,7 +218,8 @@ pub fn unwrapped_phases(
     frequencies: &[f64],
     setups: &[TwoReceiverSetup],
 ) -> Result<Vec<Vec<f64>>, SiteIdError> {
-    let kernel = LayeredKernel::new(&undamped(profile)?, 0.0, 0.0)?;
+    // Without damping: the kernel whose residues are the elastic modes'.
+    let kernel = LayeredKernel::new(&profile.with_uniform_damping(0.0)?, 0.0, 0.0)?;
     let slowest = profile.min_surface_wave_velocity_m_s();
     let spacing = setups
         .iter()

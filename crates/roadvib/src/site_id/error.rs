@@ -97,6 +97,12 @@ pub(crate) fn check(key: &str, value: f64, ok: bool, allowed: &str) -> Result<()
 }
 
 /// An I/O error of `file`.
+/// Checks a frequency band `f_min_hz > 0`, `f_max_hz > f_min_hz`.
+pub(crate) fn check_band(f_min_hz: f64, f_max_hz: f64) -> Result<(), SiteIdError> {
+    check("f_min_hz", f_min_hz, f_min_hz > 0.0, "> 0")?;
+    check("f_max_hz", f_max_hz, f_max_hz > f_min_hz, "> f_min_hz")
+}
+
 pub(crate) fn io(file: &std::path::Path, e: impl std::fmt::Display) -> SiteIdError {
     SiteIdError::Io {
         file: file.display().to_string(),

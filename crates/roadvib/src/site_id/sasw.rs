@@ -61,7 +61,7 @@ pub mod config;
 
 use super::curve::{DispersionCurve, DispersionPoint};
 use super::effective::unwrap_towards;
-use super::error::{check, SiteIdError};
+use super::error::{check, check_band, SiteIdError};
 use crate::fourier::{forward_real, Signal, TimeGrid};
 use num_complex::Complex64;
 use std::f64::consts::PI;
@@ -130,13 +130,7 @@ impl SaswParams {
             self.max_spacing_per_wavelength > self.min_spacing_per_wavelength,
             "> min_spacing_per_wavelength",
         )?;
-        check("f_min_hz", self.f_min_hz, self.f_min_hz > 0.0, "> 0")?;
-        check(
-            "f_max_hz",
-            self.f_max_hz,
-            self.f_max_hz > self.f_min_hz,
-            "> f_min_hz",
-        )?;
+        check_band(self.f_min_hz, self.f_max_hz)?;
         check(
             "bins_per_octave",
             self.bins_per_octave,

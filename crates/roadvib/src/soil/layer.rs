@@ -187,6 +187,33 @@ impl SoilProfile {
     /// `beta_s`, `beta_p` in `[0, 0.5)`. A rigid base needs at least one layer. The error
     /// names the key at fault, e.g. `soil.layers[2].cs_m_s`.
     pub fn new(layers: Vec<Layer>, base: Base) -> Result<Self, SoilError> {
+        Self::validated(layers, base)
+    }
+
+    /// The same profile with the damping ratio `beta` in shear and compression in every
+    /// material (0: the elastic profile); errors when `beta` is outside `[0, 0.5)`.
+    pub fn with_uniform_damping(&self, beta: f64) -> Result<Self, SoilError> {
+        let layers = self
+            .layers
+            .iter()
+            .map(|l| Layer {
+                beta_s: beta,
+                beta_p: beta,
+                ..*l
+            })
+            .collect();
+        let base = match self.base {
+            Base::Halfspace(h) => Base::Halfspace(Halfspace {
+                beta_s: beta,
+                beta_p: beta,
+                ..h
+            }),
+            Base::Rigid => Base::Rigid,
+        };
+        Self::validated(layers, base)
+    }
+
+    fn validated(layers: Vec<Layer>, base: Base) -> Result<Self, SoilError> {
         for (index, layer) in layers.iter().enumerate() {
             let prefix = format!("soil.layers[{index}]");
             positive(&prefix, "thickness_m", layer.thickness_m)?;
@@ -260,6 +287,27 @@ impl SoilProfile {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every material takes the damping ratio; the rest of the profile is kept; out of range
+    /// is the validation's error.
+    #[test]
+    fn uniform_damping_replaces_every_materials_ratio() {
+        let soil = SoilProfile::report_table_4_7();
+        let d = soil.with_uniform_damping(0.04).unwrap();
+        for (a, b) in soil.layers().iter().zip(d.layers()) {
+            assert_eq!((b.beta_s, b.beta_p), (0.04, 0.04));
+            assert_eq!(
+                (a.thickness_m, a.cs_m_s, a.cp_m_s),
+                (b.thickness_m, b.cs_m_s, b.cp_m_s)
+            );
+        }
+        assert!(matches!(d.base(), Base::Halfspace(h) if h.beta_s == 0.04 && h.beta_p == 0.04));
+        assert!(soil.with_uniform_damping(0.5).is_err());
+        let rigid = SoilProfile::report_layer_on_rigid_base()
+            .with_uniform_damping(0.0)
+            .unwrap();
+        assert_eq!(rigid.base(), &Base::Rigid);
+    }
 
     fn layer() -> Layer {
         Layer {

@@ -4,7 +4,7 @@
 
 use super::*;
 use crate::soil::reference::{reference_green, ReferenceParams};
-use crate::soil::{rayleigh_velocity_halfspace, Halfspace, Layer};
+use crate::soil::{rayleigh_velocity_halfspace, Base, Halfspace, Layer};
 use num_complex::Complex64;
 use rand::SeedableRng;
 use std::f64::consts::PI;

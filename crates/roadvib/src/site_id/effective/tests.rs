@@ -51,7 +51,8 @@ pub(crate) fn layer_on_halfspace(beta: f64) -> SoilProfile {
 fn halfspace_modal_sum_is_the_far_field_of_the_green_function() {
     let soil = halfspace(150.0, 0.01);
     let modes = RayleighModes::new(&soil).unwrap();
-    let kernel_elastic = LayeredKernel::new(&undamped(&soil).unwrap(), 0.0, 0.0).unwrap();
+    let kernel_elastic =
+        LayeredKernel::new(&soil.with_uniform_damping(0.0).unwrap(), 0.0, 0.0).unwrap();
     let damped = LayeredKernel::new(&soil, 0.0, 0.0).unwrap();
     let f_hz = 25.0;
     let lambda = rayleigh_velocity_halfspace(150.0, 300.0) / f_hz;

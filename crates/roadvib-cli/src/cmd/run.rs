@@ -29,7 +29,14 @@ pub struct RunArgs {
     /// S: N deterministic runs on seeded ISO 8608 records), run writes rms_time.csv (RMS
     /// velocity against time per receiver and component) and stochastic_summary.json
     /// (maximum RMS, expected peak and its standard deviation, one-third-octave RMS; Monte
-    /// Carlo adds the PPV quantiles); --plot draws rms_time_{x,y,z}.png.
+    /// Carlo adds the PPV quantiles); --plot draws rms_time_{x,y,z}.png. With [soil]
+    /// ensemble = "DIR" (every *.toml soil file there, e.g. soil invert's models/) or a list
+    /// of files with weights, or [soil.uncertainty] (distributions of c_s, beta and
+    /// thickness per layer, count, seed), run predicts every soil member and writes
+    /// soil_ensemble_summary.json (per receiver the 5/50/95 % PPV, "ppv_quantiles_m_s",
+    /// with 95 % intervals, and the [assessment] quantities' quantiles: the spread due to
+    /// the soil alone), ppv_members.csv and soil_members.csv; --plot draws
+    /// ppv_quantiles_{z,vector}.png.
     #[arg(conflicts_with = "example")]
     scenario: Option<PathBuf>,
     /// A built-in example: fe7-plateau (report §3.5.2) or fe7-joint (§3.5.3).

@@ -194,6 +194,10 @@ pub(crate) struct DirectBlock {
 }
 
 /// `h̃` at every `(k_y, receiver)` of one frequency by the direct route (module doc).
+/// Compiled for AVX2 as well as the baseline and chosen at run time (as
+/// `moving_load::nodes`): the same operations in the same order, no fused multiply–add, so
+/// the same bits on every machine.
+#[multiversion::multiversion(targets("x86_64+avx+avx2", "x86_64+avx"))]
 pub(crate) fn direct_frequency(
     setup: &FrequencySetup,
     omega: f64,
@@ -282,6 +286,8 @@ pub(crate) fn direct_frequency(
     let mut h = Vec::new();
     let mut surface_rem: Vec<Remainders> = Vec::new();
     let mut own_rem: Vec<Remainders> = Vec::new();
+    // The surface remainders of `h_x`, `h_y` serve surface receivers only.
+    let surface_receivers = setup.groups.iter().any(|g| !g.own_kernel);
     for (row, &k_y) in ky.iter().enumerate() {
         let att = (wide.relative_width * wide.k_lo.max(k_y))
             .max((k_y * k_y - wide.k_hi * wide.k_hi).max(0.0).sqrt());
@@ -309,24 +315,32 @@ pub(crate) fn direct_frequency(
         surface_rem.clear();
         for g in &surface_grids {
             let mut r = Remainders::default();
+            let mut half_angle = UnitRotation::new(g.m0, 0.5 * g.h * delta);
             for m in g.m0..=g.m1 {
                 let kx = m as f64 * g.h;
                 let k = (kx * kx + k_y * k_y).sqrt();
                 let (g_uz, g_ur) = surface_table.eval(k);
-                let den = kx * kx + q * q;
-                let sq = den.sqrt();
-                let s = element_factor(kx, delta) * g.weight(m);
+                // One division per node for the asymptote's powers of 1/sqrt(k_x² + q²).
+                let inv_sq = 1.0 / (kx * kx + q * q).sqrt();
+                let inv_den = inv_sq * inv_sq;
+                let half = half_angle.next();
+                let s = element_factor(kx, delta, half.im) * g.weight(m);
+                r.cos_element
+                    .push((half.re - half.im) * (half.re + half.im));
+                r.z.push((g_uz - sub.a_z * inv_sq - sub.d_z * (inv_den * inv_sq)) * s);
+                if !surface_receivers {
+                    continue;
+                }
                 let (cx, cy) = if k == 0.0 {
                     (0.0, 0.0)
                 } else {
-                    (kx / k, k_y / k)
+                    let inv_k = 1.0 / k;
+                    (kx * inv_k, k_y * inv_k)
                 };
                 let i = Complex64::new(0.0, 1.0);
-                r.z.push((g_uz - sub.a_z / sq - sub.d_z / (den * sq)) * s);
-                r.x.push(i * (g_ur * cx - sub.a_r * (kx / den) - sub.d_r * (kx / (den * den))) * s);
-                r.y.push(
-                    i * (g_ur * cy - sub.a_r * (k_y / den) - sub.d_r * (k_y / (den * den))) * s,
-                );
+                let (a_r, d_r) = (sub.a_r * inv_den, sub.d_r * (inv_den * inv_den));
+                r.x.push(i * (g_ur * cx - (a_r + d_r) * kx) * s);
+                r.y.push(i * (g_ur * cy - (a_r + d_r) * k_y) * s);
             }
             surface_rem.push(r);
         }
@@ -336,8 +350,8 @@ pub(crate) fn direct_frequency(
             let c = d as f64 * delta;
             *f = rules.integrate(&sub, c - 0.5 * delta, c + 0.5 * delta, delta)[2];
         }
-        for (g, r) in surface_grids.iter().zip(&surface_rem) {
-            add_cosine_sums(flex, &mut cos_d, g, &r.z, delta);
+        for r in &surface_rem {
+            add_cosine_sums(flex, &mut cos_d, &r.z, &r.cos_element);
         }
         let kk_r = road_impedance(setup.road, k_y, omega);
         bem.solve_flexibility(&kk_r, setup.x_source_m, k_y, omega)?;
@@ -372,15 +386,17 @@ pub(crate) fn direct_frequency(
                     own_rem.clear();
                     for g in &grids {
                         let mut r = Remainders::default();
+                        let mut half_angle = UnitRotation::new(g.m0, 0.5 * g.h * delta);
                         for m in g.m0..=g.m1 {
                             let kx = m as f64 * g.h;
                             let k = (kx * kx + k_y * k_y).sqrt();
                             let (g_uz, g_ur) = table.eval(k);
-                            let s = element_factor(kx, delta) * g.weight(m);
+                            let s = element_factor(kx, delta, half_angle.next().im) * g.weight(m);
                             let (cx, cy) = if k == 0.0 {
                                 (0.0, 0.0)
                             } else {
-                                (kx / k, k_y / k)
+                                let inv_k = 1.0 / k;
+                                (kx * inv_k, k_y * inv_k)
                             };
                             let i = Complex64::new(0.0, 1.0);
                             r.z.push(g_uz * s);
@@ -423,13 +439,16 @@ pub(crate) fn direct_frequency(
                     }
                     e_first *= step_first;
                     rot_el *= step_el;
+                    // h_x += i v_x (Sn cos − C sin), h_y,z += v_y,z (C cos + Sn sin) at
+                    // k_x x_r: the node's products first, then two real factors per receiver.
+                    let ivx = Complex64::new(-vx.im, vx.re);
+                    let at_cos = [ivx * ss, vy * cc, vz * cc];
+                    let at_sin = [-(ivx * cc), vy * ss, vz * ss];
                     for ((hr, ph), rr) in h.iter_mut().zip(phase.iter_mut()).zip(&rot) {
                         let (c, s) = (ph.re, ph.im);
-                        let even = cc * c + ss * s;
-                        let odd = ss * c - cc * s;
-                        hr[0] += vx * Complex64::new(-odd.im, odd.re); // × i
-                        hr[1] += vy * even;
-                        hr[2] += vz * even;
+                        for ((hc, ac), bc) in hr.iter_mut().zip(at_cos).zip(at_sin) {
+                            *hc += ac * c + bc * s;
+                        }
                         *ph *= rr;
                     }
                 }
@@ -465,6 +484,45 @@ struct Remainders {
     z: Vec<Complex64>,
     x: Vec<Complex64>,
     y: Vec<Complex64>,
+    /// `cos(k_x Δ)` at the nodes (surface kernel: the flexibility's cosine recurrences).
+    cos_element: Vec<f64>,
+}
+
+/// `exp(i m θ)` for `m = m0, m0 + 1, …` by one complex product per step, taken afresh from
+/// `sin`/`cos` every [`ROTATION_RESTART`] steps: the products drift by about an ulp each, so
+/// the error stays below `ROTATION_RESTART` ulps (≤ 1e-14), against a `sin` call per node.
+struct UnitRotation {
+    theta: f64,
+    m: usize,
+    value: Complex64,
+    step: Complex64,
+}
+
+/// Steps of [`UnitRotation`] between exact evaluations.
+const ROTATION_RESTART: usize = 32;
+
+impl UnitRotation {
+    fn new(m0: usize, theta: f64) -> Self {
+        Self {
+            theta,
+            m: m0,
+            value: Complex64::from_polar(1.0, m0 as f64 * theta),
+            step: Complex64::from_polar(1.0, theta),
+        }
+    }
+
+    /// `exp(i m θ)` at the current `m`, then `m + 1`.
+    #[inline]
+    fn next(&mut self) -> Complex64 {
+        let v = self.value;
+        self.m += 1;
+        self.value = if self.m % ROTATION_RESTART == 0 {
+            Complex64::from_polar(1.0, self.m as f64 * self.theta)
+        } else {
+            v * self.step
+        };
+        v
+    }
 }
 
 /// Nodes of one sum whose cosine recurrences run side by side ([`add_cosine_sums`]).
@@ -478,16 +536,13 @@ const COSINE_LANES: usize = 4;
 fn add_cosine_sums(
     flex: &mut [Complex64],
     cos_d: &mut [[f64; COSINE_LANES]],
-    grid: &SubGrid,
     r_z: &[Complex64],
-    delta: f64,
+    cos_element: &[f64],
 ) {
     let n = cos_d.len();
     let mut chunks = r_z.chunks_exact(COSINE_LANES);
     for (i, rz) in chunks.by_ref().enumerate() {
-        let m0 = grid.m0 + i * COSINE_LANES;
-        let c1: [f64; COSINE_LANES] =
-            std::array::from_fn(|l| ((m0 + l) as f64 * grid.h * delta).cos());
+        let c1: [f64; COSINE_LANES] = std::array::from_fn(|l| cos_element[i * COSINE_LANES + l]);
         cos_d[0] = [1.0; COSINE_LANES];
         if n > 1 {
             cos_d[1] = c1;
@@ -502,8 +557,7 @@ fn add_cosine_sums(
         }
     }
     let done = r_z.len() - chunks.remainder().len();
-    for (m, rz) in (grid.m0 + done..).zip(chunks.remainder()) {
-        let c1 = (m as f64 * grid.h * delta).cos();
+    for (rz, &c1) in chunks.remainder().iter().zip(&cos_element[done..]) {
         cos_d[0][0] = 1.0;
         if n > 1 {
             cos_d[1][0] = c1;
@@ -659,12 +713,13 @@ fn own_sum_end(group: &ReceiverGroup, k_sum: f64, nepers: f64) -> f64 {
     k_sum.max(nepers / group.kernel.source_receiver_separation_m())
 }
 
-/// `∫_{−Δ/2}^{Δ/2} exp(i k_x x) dx = 2 sin(k_x Δ/2)/k_x`.
-fn element_factor(kx: f64, delta: f64) -> f64 {
+/// `∫_{−Δ/2}^{Δ/2} exp(i k_x x) dx = 2 sin(k_x Δ/2)/k_x`, given `sin(k_x Δ/2)`.
+#[inline]
+fn element_factor(kx: f64, delta: f64, sin_half: f64) -> f64 {
     let half = 0.5 * kx * delta;
     if half.abs() < 1e-8 {
         delta
     } else {
-        delta * half.sin() / half
+        delta * sin_half / half
     }
 }

@@ -266,7 +266,7 @@ pub(crate) fn layer_stiffness(medium: &Medium, h: f64, k: f64, omega: Complex64)
     let w = medium.waves(omega);
     let k2 = Complex64::from(k * k);
     let (nu_p2, nu_s2) = (k2 - w.kp2, k2 - w.ks2);
-    let (nu_p, nu_s) = (nu_p2.sqrt(), nu_s2.sqrt());
+    let (nu_p, nu_s) = (principal_sqrt(nu_p2), principal_sqrt(nu_s2));
     if (nu_p.re * h / 2.0).min(nu_s.re * h / 2.0) >= THICK_ARGUMENT {
         return thick_layer_stiffness(&w, nu_p, nu_s, h, k);
     }
@@ -357,10 +357,29 @@ fn thick_layer_stiffness(
     assemble(k1 + k2, diff, det1 * det2 / (nu_p * nu_s))
 }
 
+/// The principal square root (branch cut on the negative real axis, continuous from above,
+/// as [`Complex64::sqrt`]), algebraically: `t = sqrt((|z| + |Re z|)/2)`, then `(t, Im z/2t)` or
+/// `(|Im z|/2t, ±t)`. One `hypot` and one real root against `Complex64::sqrt`'s polar route
+/// (`hypot`, `atan2`, `sin`, `cos`); the kernel takes two per layer and wavenumber. Within a
+/// few ulps of it (test `principal_sqrt_matches_the_polar_route`).
+#[inline]
+pub(crate) fn principal_sqrt(z: Complex64) -> Complex64 {
+    if z.im == 0.0 || z.re == 0.0 || !(z.re.is_finite() && z.im.is_finite()) {
+        // The axes (signed zeros) and non-finite values: the library's own cases.
+        return z.sqrt();
+    }
+    let t = (0.5 * (z.norm() + z.re.abs())).sqrt();
+    if z.re > 0.0 {
+        Complex64::new(t, z.im / (2.0 * t))
+    } else {
+        Complex64::new(z.im.abs() / (2.0 * t), t.copysign(z.im))
+    }
+}
+
 /// `ν = sqrt(ν²)` with `Re ν ≥ 0` and, on the imaginary axis, `Im ν ≥ 0` (outgoing waves for
 /// `exp(+iωt)`; the limit of vanishing damping).
 pub(crate) fn radiating_sqrt(nu2: Complex64) -> Complex64 {
-    let nu = nu2.sqrt();
+    let nu = principal_sqrt(nu2);
     if nu.re == 0.0 && nu.im < 0.0 {
         -nu
     } else {
@@ -414,7 +433,7 @@ pub(crate) fn sh_layer_stiffness(
     omega: Complex64,
 ) -> LayerBlocks<Complex64> {
     let w = medium.waves(omega);
-    let nu = (k * k - w.ks2).sqrt();
+    let nu = principal_sqrt(k * k - w.ks2);
     let full = hyperbolic(nu, 2.0 * h); // x = ν h
     let tt = w.mu * full.ch / full.shn;
     let tb = -w.mu * (-(nu.re * h)).exp() / full.shn;

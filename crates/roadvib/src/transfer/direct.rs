@@ -533,6 +533,8 @@ const COSINE_LANES: usize = 4;
 /// recurrence is a chain of dependent operations per node; [`COSINE_LANES`] nodes run theirs
 /// side by side (independent chains), and their terms are added to `flex[d]` in the order of
 /// `m` as one node at a time would: the same operations in the same order, the same bits.
+/// Inlined into each build of [`direct_frequency`].
+#[inline(always)]
 fn add_cosine_sums(
     flex: &mut [Complex64],
     cos_d: &mut [[f64; COSINE_LANES]],

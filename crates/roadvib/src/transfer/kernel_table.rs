@@ -165,9 +165,11 @@ impl KernelTable {
             &self.segments[2]
         };
         let u = s.coordinate(k, self.ln).max(0.0);
-        // u ≥ 0: the truncation is the floor.
-        let i = (u as usize).min(s.n - 1);
+        // u ≥ 0: the truncation is the floor (as i64: one instruction each way, as usize
+        // is not).
+        let i = (u as i64).min(s.n as i64 - 1);
         let w = cubic_weights(u - i as f64);
+        let i = i as usize;
         let v = &self.values[s.first + i..s.first + i + 4];
         let mut g = [Complex64::new(0.0, 0.0); 2];
         for (vj, wj) in v.iter().zip(w) {
@@ -218,7 +220,9 @@ impl LnTable {
         let (c, inv_c, ln_c) = self.centres[(mantissa >> (52 - LN_TABLE_BITS)) as usize];
         let m = f64::from_bits(mantissa | (1023u64 << 52));
         let r = (m - c) * inv_c;
-        let series = r * (1.0 + r * (-0.5 + r * (1.0 / 3.0 + r * (-0.25 + r * 0.2))));
+        // r − r²/2 + r³/3 − r⁴/4 + r⁵/5 in three levels of dependent operations (Estrin).
+        let r2 = r * r;
+        let series = r + r2 * ((-0.5 + r * (1.0 / 3.0)) + r2 * (-0.25 + r * 0.2));
         exponent * LN2_HI + (ln_c + (series + exponent * LN2_LO))
     }
 }

@@ -589,3 +589,37 @@ fn deep_source_sees_the_full_space() {
         }
     }
 }
+
+#[test]
+fn principal_sqrt_matches_the_polar_route() {
+    // Every quadrant, near both axes, over 40 decades of modulus: relative to |√z|.
+    let mut worst: f64 = 0.0;
+    for i in 0..400 {
+        let r = 10f64.powf(-20.0 + 40.0 * i as f64 / 399.0);
+        for j in 0..720 {
+            let theta = -PI + (j as f64 + 0.5) * PI / 360.0;
+            for tilt in [0.0, 1e-9, -1e-12] {
+                let z = Complex64::from_polar(r, theta + tilt);
+                let (got, exact) = (principal_sqrt(z), z.sqrt());
+                worst = worst.max((got - exact).norm() / exact.norm());
+            }
+        }
+    }
+    for z in [
+        Complex64::new(-4.0, 0.0),
+        Complex64::new(-4.0, -0.0),
+        Complex64::new(0.0, -2.0),
+        Complex64::new(9.0, 0.0),
+        Complex64::new(-1e-300, 1e-310),
+        Complex64::new(-1.0, 1e-300),
+        Complex64::new(-1.0, -1e-300),
+    ] {
+        let (got, exact) = (principal_sqrt(z), z.sqrt());
+        assert!(
+            (got - exact).norm() <= 4e-16 * exact.norm(),
+            "{z}: {got} against {exact}"
+        );
+    }
+    // Both routes round: the polar one through four functions. Measured 4.3e-16.
+    assert!(worst <= 1e-15, "worst relative difference {worst:e}");
+}

@@ -284,6 +284,10 @@ pub(crate) fn direct_frequency(
     let mut t_plus = Vec::with_capacity(n / 2);
     let mut t_minus = Vec::with_capacity(n / 2);
     let mut h = Vec::new();
+    // k and the kernel at the nodes of one sum (`KernelTable::eval_nodes`).
+    // Receiver phases exp(i k_x x_r) and their steps, per sum.
+    let (mut phase, mut rot): (Vec<Complex64>, Vec<Complex64>) = (Vec::new(), Vec::new());
+    let (mut node_k, mut node_g) = (Vec::new(), Vec::new());
     let mut surface_rem: Vec<Remainders> = Vec::new();
     let mut own_rem: Vec<Remainders> = Vec::new();
     // The surface remainders of `h_x`, `h_y` serve surface receivers only.
@@ -316,10 +320,9 @@ pub(crate) fn direct_frequency(
         for g in &surface_grids {
             let mut r = Remainders::default();
             let mut half_angle = UnitRotation::new(g.m0, 0.5 * g.h * delta);
-            for m in g.m0..=g.m1 {
+            surface_table.eval_nodes(g.h, (g.m0, g.m1), k_y, &mut node_k, &mut node_g);
+            for ((m, &k), &[g_uz, g_ur]) in (g.m0..=g.m1).zip(&node_k).zip(&node_g) {
                 let kx = m as f64 * g.h;
-                let k = (kx * kx + k_y * k_y).sqrt();
-                let (g_uz, g_ur) = surface_table.eval(k);
                 // One division per node for the asymptote's powers of 1/sqrt(k_x² + q²).
                 let inv_sq = 1.0 / (kx * kx + q * q).sqrt();
                 let inv_den = inv_sq * inv_sq;
@@ -387,10 +390,9 @@ pub(crate) fn direct_frequency(
                     for g in &grids {
                         let mut r = Remainders::default();
                         let mut half_angle = UnitRotation::new(g.m0, 0.5 * g.h * delta);
-                        for m in g.m0..=g.m1 {
+                        table.eval_nodes(g.h, (g.m0, g.m1), k_y, &mut node_k, &mut node_g);
+                        for ((m, &k), &[g_uz, g_ur]) in (g.m0..=g.m1).zip(&node_k).zip(&node_g) {
                             let kx = m as f64 * g.h;
-                            let k = (kx * kx + k_y * k_y).sqrt();
-                            let (g_uz, g_ur) = table.eval(k);
                             let s = element_factor(kx, delta, half_angle.next().im) * g.weight(m);
                             let (cx, cy) = if k == 0.0 {
                                 (0.0, 0.0)
@@ -412,21 +414,27 @@ pub(crate) fn direct_frequency(
             for (g, r) in grids.iter().zip(rem) {
                 // exp(i k_x x_j) = exp(i k_x x_0) exp(i k_x Δ)^j, both advanced by one step
                 // per node from the grid's first node.
+                // exp(i k_x x_j) = exp(i k_x x_0) exp(i k_x Δ)^j, both advanced by one step
+                // per node from the grid's first node.
                 let k0 = g.m0 as f64 * g.h;
                 let step_el = Complex64::from_polar(1.0, g.h * delta);
                 let step_first = Complex64::from_polar(1.0, g.h * mesh.centre_m(0));
                 let mut rot_el = Complex64::from_polar(1.0, k0 * delta);
                 let mut e_first = Complex64::from_polar(1.0, k0 * mesh.centre_m(0));
-                let rot: Vec<Complex64> = group
-                    .x_m
-                    .iter()
-                    .map(|&xr| Complex64::from_polar(1.0, g.h * xr))
-                    .collect();
-                let mut phase: Vec<Complex64> = group
-                    .x_m
-                    .iter()
-                    .map(|&xr| Complex64::from_polar(1.0, k0 * xr))
-                    .collect();
+                rot.clear();
+                rot.extend(
+                    group
+                        .x_m
+                        .iter()
+                        .map(|&xr| Complex64::from_polar(1.0, g.h * xr)),
+                );
+                phase.clear();
+                phase.extend(
+                    group
+                        .x_m
+                        .iter()
+                        .map(|&xr| Complex64::from_polar(1.0, k0 * xr)),
+                );
                 for ((vz, vx), vy) in r.z.iter().zip(&r.x).zip(&r.y) {
                     // C = Σ_j t_j cos(k_x x_j), Sn = Σ_j t_j sin(k_x x_j), by mirror pairs
                     // x_{N−1−p} = −x_p.

@@ -150,6 +150,31 @@ impl KernelTable {
         }
     }
 
+    /// `k = sqrt((m h)² + k_y²)` and `[G_z, G_r](k)` at the nodes `m = m0 … m1` of one
+    /// `k_x` sum, into `k` and `values` (cleared first). A loop of its own, apart from the
+    /// sums: each node's lookup is a long chain of dependent operations, and only a short
+    /// loop body lets the processor run several nodes' chains at once.
+    #[inline(always)]
+    pub(crate) fn eval_nodes(
+        &self,
+        h: f64,
+        (m0, m1): (usize, usize),
+        k_y: f64,
+        k: &mut Vec<f64>,
+        values: &mut Vec<[Complex64; 2]>,
+    ) {
+        k.clear();
+        k.extend((m0..=m1).map(|m| {
+            let kx = m as f64 * h;
+            (kx * kx + k_y * k_y).sqrt()
+        }));
+        values.clear();
+        values.extend(k.iter().map(|&k| {
+            let (uz, ur) = self.eval(k);
+            [uz, ur]
+        }));
+    }
+
     /// `(G_z, G_r)` at `k` (0 ≤ k ≤ k_end).
     #[inline(always)]
     pub(crate) fn eval(&self, k: f64) -> (Complex64, Complex64) {

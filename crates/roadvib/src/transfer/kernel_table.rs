@@ -14,10 +14,11 @@
 //! geometric step `δ k / points_per_pole_width` samples every pole of the band, and the
 //! branch points of the half-space (whose square roots are smoothed over `β k`), with
 //! `points_per_pole_width` nodes per half-width; the cubic error of a Lorentzian is then
-//! `~ (1/p)⁴/16` of its peak (1.5e-5 for p = 8, 1e-6 for the default 16; the half-space's branch
-//! points, smoothed over `β k` only, leave up to 6.5e-6 on table 4.7). A uniform step `δ k_lo / p` over the whole
-//! band, as before, costs `(k_hi/k_lo) / ln(k_hi/k_lo)` times more evaluations: 10⁴ against
-//! 1.6·10³ per frequency for table 4.7, where `C_p,max / C_s,min = 18.6`.
+//! `~ (1/p)⁴/16` of its peak (1.5e-5 for p = 8, 1e-6 for the default 16; the half-space's
+//! branch points, smoothed over `β k` only, leave up to 6.5e-6 on table 4.7). A uniform step
+//! `δ k_lo / p` over the whole band, as before, costs `(k_hi/k_lo) / ln(k_hi/k_lo)` times more
+//! evaluations: 10⁴ against 1.6·10³ per frequency for table 4.7, where
+//! `C_p,max / C_s,min = 18.6`.
 
 use crate::soil::grid::PoleBand;
 use crate::soil::AxisymmetricKernel;
@@ -236,9 +237,10 @@ impl LnTable {
     /// `ln x`, `x` positive and normal (not checked: the callers pass `k / k0 ≥ 1`).
     #[inline]
     fn ln(&self, x: f64) -> f64 {
-        // ln 2 split so that `e · LN2_HI` is exact for |e| < 2^11.
-        const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
-        const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+        // ln 2 = LN2_HI + LN2_LO, LN2_HI with its last 21 mantissa bits zero: `e · LN2_HI` is
+        // exact for |e| < 2^11.
+        const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+        const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
         let bits = x.to_bits();
         let exponent = ((bits >> 52) as i64 - 1023) as f64;
         let mantissa = bits & ((1u64 << 52) - 1);

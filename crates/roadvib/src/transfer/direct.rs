@@ -284,9 +284,9 @@ pub(crate) fn direct_frequency(
     let mut t_plus = Vec::with_capacity(n / 2);
     let mut t_minus = Vec::with_capacity(n / 2);
     let mut h = Vec::new();
-    // k and the kernel at the nodes of one sum (`KernelTable::eval_nodes`).
     // Receiver phases exp(i k_x x_r) and their steps, per sum.
     let (mut phase, mut rot): (Vec<Complex64>, Vec<Complex64>) = (Vec::new(), Vec::new());
+    // k and the kernel at the nodes of one sum (`KernelTable::eval_nodes`).
     let (mut node_k, mut node_g) = (Vec::new(), Vec::new());
     let mut surface_rem: Vec<Remainders> = Vec::new();
     let mut own_rem: Vec<Remainders> = Vec::new();
@@ -412,8 +412,6 @@ pub(crate) fn direct_frequency(
                 None => (surface_grids.clone(), &surface_rem),
             };
             for (g, r) in grids.iter().zip(rem) {
-                // exp(i k_x x_j) = exp(i k_x x_0) exp(i k_x Δ)^j, both advanced by one step
-                // per node from the grid's first node.
                 // exp(i k_x x_j) = exp(i k_x x_0) exp(i k_x Δ)^j, both advanced by one step
                 // per node from the grid's first node.
                 let k0 = g.m0 as f64 * g.h;

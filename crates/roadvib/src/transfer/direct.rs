@@ -334,12 +334,7 @@ pub(crate) fn direct_frequency(
                 if !surface_receivers {
                     continue;
                 }
-                let (cx, cy) = if k == 0.0 {
-                    (0.0, 0.0)
-                } else {
-                    let inv_k = 1.0 / k;
-                    (kx * inv_k, k_y * inv_k)
-                };
+                let (cx, cy) = direction_cosines(kx, k_y, k);
                 let i = Complex64::new(0.0, 1.0);
                 let (a_r, d_r) = (sub.a_r * inv_den, sub.d_r * (inv_den * inv_den));
                 r.x.push(i * (g_ur * cx - (a_r + d_r) * kx) * s);
@@ -394,12 +389,7 @@ pub(crate) fn direct_frequency(
                         for ((m, &k), &[g_uz, g_ur]) in (g.m0..=g.m1).zip(&node_k).zip(&node_g) {
                             let kx = m as f64 * g.h;
                             let s = element_factor(kx, delta, half_angle.next().im) * g.weight(m);
-                            let (cx, cy) = if k == 0.0 {
-                                (0.0, 0.0)
-                            } else {
-                                let inv_k = 1.0 / k;
-                                (kx * inv_k, k_y * inv_k)
-                            };
+                            let (cx, cy) = direction_cosines(kx, k_y, k);
                             let i = Complex64::new(0.0, 1.0);
                             r.z.push(g_uz * s);
                             r.x.push(i * g_ur * (cx * s));
@@ -412,6 +402,8 @@ pub(crate) fn direct_frequency(
                 None => (surface_grids.clone(), &surface_rem),
             };
             for (g, r) in grids.iter().zip(rem) {
+                // The surface remainders hold h_x, h_y only when a surface group reads them.
+                debug_assert_eq!(r.x.len(), r.z.len());
                 // exp(i k_x x_j) = exp(i k_x x_0) exp(i k_x Δ)^j, both advanced by one step
                 // per node from the grid's first node.
                 let k0 = g.m0 as f64 * g.h;
@@ -719,6 +711,17 @@ fn sum_end(
 /// has decayed by `nepers` (`|Δz|` > 0, checked by the caller).
 fn own_sum_end(group: &ReceiverGroup, k_sum: f64, nepers: f64) -> f64 {
     k_sum.max(nepers / group.kernel.source_receiver_separation_m())
+}
+
+/// `(k_x/k, k_y/k)`, `(0, 0)` at `k = 0`: one division.
+#[inline]
+fn direction_cosines(kx: f64, k_y: f64, k: f64) -> (f64, f64) {
+    if k == 0.0 {
+        (0.0, 0.0)
+    } else {
+        let inv_k = 1.0 / k;
+        (kx * inv_k, k_y * inv_k)
+    }
 }
 
 /// `∫_{−Δ/2}^{Δ/2} exp(i k_x x) dx = 2 sin(k_x Δ/2)/k_x`, given `sin(k_x Δ/2)`.
